@@ -1,6 +1,25 @@
 //! `ridelab`: the command-line front end of the ridelab library. Each subcommand parses its
 //! arguments, calls one library function and prints a table or, with `--format json`, one JSON
-//! document on stdout. Errors go to stderr; exit code 2 for bad input, 1 for other failures.
+//! document on stdout. Errors go to stderr; exit code 2 for bad input, 1 for other failures, 3 when
+//! a batch finished but some of its jobs failed.
+
+/// `print!` that reports a failed write to standard output (a full disk, a closed descriptor) as
+/// an error instead of panicking.
+macro_rules! out {
+    ($($arg:tt)*) => {
+        ridelab::report::output::write_stdout(format!($($arg)*).as_bytes())
+    };
+}
+
+/// `println!` with the error handling of [`out!`].
+macro_rules! outln {
+    () => {
+        ridelab::report::output::write_stdout(b"\n")
+    };
+    ($($arg:tt)*) => {
+        ridelab::report::output::write_stdout(format!("{}\n", format_args!($($arg)*)).as_bytes())
+    };
+}
 
 mod commands;
 mod table;
@@ -15,6 +34,18 @@ struct Cli {
     #[command(subcommand)]
     command: Command,
 }
+
+/// A batch that ran to the end with failed jobs: its tables hold the others (exit code 3).
+#[derive(Debug, thiserror::Error)]
+#[error("{failed} of {jobs} jobs failed (listed in {failures}); the tables hold the others, and a rerun retries them")]
+pub struct JobsFailed {
+    failed: usize,
+    jobs: usize,
+    failures: String,
+}
+
+/// Exit code of a batch with failed jobs.
+const EXIT_JOBS_FAILED: u8 = 3;
 
 /// Output format.
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -78,15 +109,17 @@ enum Command {
         /// The road: a profile file, a course file (.toml), or class:C[,seed=N,length=M,spacing=M].
         #[arg(long)]
         road: Option<String>,
+        #[command(flatten)]
+        read: commands::road::ReadArgs,
         /// Tyre contact models, comma-separated: point, average (300 mm), average:BASE_M, cams
         /// (tandem elliptical cams, MF-Swift defaults) or cams:r0=…,shift=…,length=…,height=…,order=….
         #[arg(long, default_value = "point")]
         contact: String,
         /// Speeds in km/h, comma-separated.
-        #[arg(long, value_delimiter = ',', required = true)]
+        #[arg(long, value_delimiter = ',', required = true, allow_negative_numbers = true)]
         speed: Vec<f64>,
         /// Per-segment table of seat a_w and tyre forces next to the road's IRI, segment length in m.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         segment: Option<f64>,
         /// Writes the self-contained HTML report to this file.
         #[arg(long)]
@@ -95,7 +128,7 @@ enum Command {
         #[arg(long, default_value = "auto")]
         set: String,
         /// Simulation time step in ms.
-        #[arg(long, default_value_t = 1.0)]
+        #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
         dt_ms: f64,
         /// Writes every output's time history and PSD per speed (and contact model) into this folder.
         #[arg(long)]
@@ -114,7 +147,7 @@ enum Command {
         #[arg(long, conflicts_with = "fs")]
         time_column: Option<String>,
         /// Sampling rate in Hz when the file has no time column (every column is a channel).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         fs: Option<f64>,
         /// Unit of the values: g or m/s2.
         #[arg(long, default_value = "m/s2")]
@@ -146,7 +179,7 @@ enum Command {
         /// wk, wd, wf, wc, we, wj or wb.
         name: String,
         /// Sampling rate of the digital realisation, Hz.
-        #[arg(long, default_value_t = 1000.0)]
+        #[arg(long, default_value_t = 1000.0, allow_negative_numbers = true)]
         fs: f64,
         #[arg(long, value_enum, default_value = "table")]
         format: Format,
@@ -164,7 +197,7 @@ enum Command {
         #[arg(long)]
         road: String,
         /// Speeds in km/h, comma-separated.
-        #[arg(long, value_delimiter = ',', required = true)]
+        #[arg(long, value_delimiter = ',', required = true, allow_negative_numbers = true)]
         speed: Vec<f64>,
         /// Parameter set: a name, or `auto` to pick by speed.
         #[arg(long, default_value = "auto")]
@@ -180,6 +213,8 @@ enum Command {
         /// The road: a profile file, a course file (.toml), or class:C[,seed=N,length=M,spacing=M].
         #[arg(long, required_unless_present = "bump", conflicts_with = "bump")]
         road: Option<String>,
+        #[command(flatten)]
+        read: commands::road::ReadArgs,
         /// An event instead of a road (as in `ride --bump`).
         #[arg(long)]
         bump: Option<String>,
@@ -187,7 +222,7 @@ enum Command {
         #[arg(long = "param", required = true)]
         params: Vec<String>,
         /// Speeds in km/h, comma-separated.
-        #[arg(long, value_delimiter = ',', required = true)]
+        #[arg(long, value_delimiter = ',', required = true, allow_negative_numbers = true)]
         speed: Vec<f64>,
         /// Contact models, comma-separated (as in `ride`).
         #[arg(long, default_value = "point")]
@@ -196,7 +231,7 @@ enum Command {
         #[arg(long, default_value = "auto")]
         set: String,
         /// Simulation time step in ms.
-        #[arg(long, default_value_t = 1.0)]
+        #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
         dt_ms: f64,
         /// Metrics to print and plot, comma-separated (default: seat a_w and tyre force r.m.s.).
         #[arg(long, value_delimiter = ',')]
@@ -218,6 +253,8 @@ enum Command {
         /// The road (as in `ride`).
         #[arg(long, required_unless_present = "bump", conflicts_with = "bump")]
         road: Option<String>,
+        #[command(flatten)]
+        read: commands::road::ReadArgs,
         /// An event instead of a road.
         #[arg(long)]
         bump: Option<String>,
@@ -225,7 +262,7 @@ enum Command {
         #[arg(long = "param", required = true)]
         params: Vec<String>,
         /// Speeds in km/h, comma-separated.
-        #[arg(long, value_delimiter = ',', required = true)]
+        #[arg(long, value_delimiter = ',', required = true, allow_negative_numbers = true)]
         speed: Vec<f64>,
         /// Contact models, comma-separated.
         #[arg(long, default_value = "point")]
@@ -234,7 +271,7 @@ enum Command {
         #[arg(long, default_value = "auto")]
         set: String,
         /// Simulation time step in ms.
-        #[arg(long, default_value_t = 1.0)]
+        #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
         dt_ms: f64,
         /// The metric to minimise, e.g. driver_seat_acceleration.aw_m_s2.
         #[arg(long)]
@@ -243,7 +280,7 @@ enum Command {
         #[arg(long = "constraint")]
         constraints: Vec<String>,
         /// Iteration limit of the simplex.
-        #[arg(long, default_value_t = 300)]
+        #[arg(long, default_value_t = 300, allow_negative_numbers = true)]
         max_iters: u64,
         #[arg(long, value_enum, default_value = "table")]
         format: Format,
@@ -256,6 +293,8 @@ enum Command {
         /// The road (as in `ride`).
         #[arg(long, required_unless_present = "bump", conflicts_with = "bump")]
         road: Option<String>,
+        #[command(flatten)]
+        read: commands::road::ReadArgs,
         /// An event instead of a road.
         #[arg(long)]
         bump: Option<String>,
@@ -270,10 +309,10 @@ enum Command {
         #[arg(long)]
         signals: Option<String>,
         /// Speed of the --signals run, km/h.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         speed: Option<f64>,
         /// Largest time offset searched when aligning --signals, s.
-        #[arg(long, default_value_t = 2.0)]
+        #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
         max_lag_s: f64,
         /// Fit only the measurements with LO ≤ speed ≤ HI (LO:HI, km/h): one fit per speed range.
         #[arg(long)]
@@ -285,7 +324,7 @@ enum Command {
         #[arg(long, default_value = "auto")]
         set: String,
         /// Simulation time step in ms.
-        #[arg(long, default_value_t = 1.0)]
+        #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
         dt_ms: f64,
         #[arg(long, value_enum, default_value = "table")]
         format: Format,
@@ -303,13 +342,13 @@ enum Command {
         #[arg(long, value_delimiter = ',')]
         vehicle: Vec<String>,
         /// Speeds for a CSV manifest or a folder, km/h, comma-separated.
-        #[arg(long, value_delimiter = ',')]
+        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
         speed: Vec<f64>,
         /// Contact models for a CSV manifest or a folder, comma-separated.
         #[arg(long, default_value = "point")]
         contact: String,
         /// Segment length for a CSV manifest or a folder, m.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         segment: Option<f64>,
         #[arg(long, value_enum, default_value = "table")]
         format: Format,
@@ -338,7 +377,7 @@ enum RoadCommand {
         #[command(flatten)]
         profile: commands::road::ProfileArgs,
         /// Segment length, m (segments start at the profile's first distance).
-        #[arg(long, default_value_t = 100.0)]
+        #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
         segment: f64,
         #[arg(long, value_enum, default_value = "table")]
         format: Format,
@@ -366,7 +405,24 @@ fn main() -> ExitCode {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
     let cli = Cli::parse();
-    let result = match cli.command {
+    let result = run(cli.command);
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            if e.downcast_ref::<JobsFailed>().is_some() {
+                return ExitCode::from(EXIT_JOBS_FAILED);
+            }
+            let bad_input = e.downcast_ref::<ridelab::Error>().is_some_and(|e| e.is_bad_input())
+                || e.downcast_ref::<ridelab::ModelError>().is_some();
+            ExitCode::from(if bad_input { 2 } else { 1 })
+        }
+    }
+}
+
+/// Runs one subcommand.
+fn run(command: Command) -> anyhow::Result<()> {
+    match command {
         Command::Demo { report } => commands::demo::run(&report),
         Command::Models { format } => commands::models::run(format),
         Command::Modes { vehicle, set, format } => commands::modes::run(&vehicle, set.as_deref(), format),
@@ -374,6 +430,7 @@ fn main() -> ExitCode {
             vehicle,
             bump,
             road,
+            read,
             contact,
             speed,
             segment,
@@ -393,6 +450,7 @@ fn main() -> ExitCode {
                 Some(source) => commands::ride::run(&commands::ride::Request {
                     vehicle: &vehicle,
                     source,
+                    read: read.options()?,
                     contact: &contact,
                     speeds_kmh: &speed,
                     set: &set,
@@ -409,6 +467,7 @@ fn main() -> ExitCode {
         Command::Sweep {
             vehicle,
             road,
+            read,
             bump,
             params,
             speed,
@@ -424,6 +483,7 @@ fn main() -> ExitCode {
             road: commands::study::RoadArgs {
                 road: road.as_deref(),
                 bump: bump.as_deref(),
+                read: read.options()?,
             },
             params: &params,
             speeds_kmh: &speed,
@@ -438,6 +498,7 @@ fn main() -> ExitCode {
         Command::Optimise {
             vehicle,
             road,
+            read,
             bump,
             params,
             speed,
@@ -453,6 +514,7 @@ fn main() -> ExitCode {
             road: commands::study::RoadArgs {
                 road: road.as_deref(),
                 bump: bump.as_deref(),
+                read: read.options()?,
             },
             params: &params,
             speeds_kmh: &speed,
@@ -467,6 +529,7 @@ fn main() -> ExitCode {
         Command::Calibrate {
             vehicle,
             road,
+            read,
             bump,
             params,
             measured,
@@ -483,6 +546,7 @@ fn main() -> ExitCode {
             road: commands::study::RoadArgs {
                 road: road.as_deref(),
                 bump: bump.as_deref(),
+                read: read.options()?,
             },
             params: &params,
             measured: measured.as_deref(),
@@ -556,14 +620,5 @@ fn main() -> ExitCode {
             RoadCommand::Psd { profile, plot, format } => commands::road::psd(&profile, plot.as_deref(), format),
             RoadCommand::Generate(g) => commands::road::generate_road(&g),
         },
-    };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            let bad_input = e.downcast_ref::<ridelab::Error>().is_some_and(|e| e.is_bad_input())
-                || e.downcast_ref::<ridelab::ModelError>().is_some();
-            ExitCode::from(if bad_input { 2 } else { 1 })
-        }
     }
 }

@@ -66,11 +66,44 @@ pub enum Error {
     /// converge).
     #[error("numerical failure: {0}")]
     Numerical(String),
+    /// Reading or writing a file or stream failed; `what` names it (a path, "standard output").
+    #[error("{what}: {source}")]
+    Io {
+        /// The file or stream.
+        what: String,
+        /// The operating system's reason.
+        source: std::io::Error,
+    },
 }
 
 impl Error {
     /// True when the error was caused by the caller's input (the CLI exits with code 2).
     pub fn is_bad_input(&self) -> bool {
-        matches!(self, Error::Model(_) | Error::InvalidRequest(_) | Error::Data(_))
+        use std::io::ErrorKind as K;
+        match self {
+            Error::Model(_) | Error::InvalidRequest(_) | Error::Data(_) => true,
+            Error::Numerical(_) => false,
+            // A path that cannot be used is the caller's to fix; a full disk or a failing device
+            // is not.
+            Error::Io { source, .. } => matches!(
+                source.kind(),
+                K::NotFound
+                    | K::PermissionDenied
+                    | K::IsADirectory
+                    | K::NotADirectory
+                    | K::AlreadyExists
+                    | K::InvalidInput
+                    | K::InvalidFilename
+                    | K::ReadOnlyFilesystem
+            ),
+        }
+    }
+
+    /// An I/O error on `what` (a path or a stream name).
+    pub fn io(what: impl std::fmt::Display, source: std::io::Error) -> Self {
+        Error::Io {
+            what: what.to_string(),
+            source,
+        }
     }
 }

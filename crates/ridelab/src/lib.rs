@@ -43,6 +43,7 @@
 pub mod comfort;
 pub mod dynamics;
 pub mod error;
+pub mod limits;
 pub mod report;
 pub mod ride;
 pub mod road;

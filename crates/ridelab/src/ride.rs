@@ -216,6 +216,9 @@ pub struct ProfileRide {
     pub outputs: Vec<OutputStats>,
     /// Per-segment results (empty unless segments were asked for).
     pub segments: Vec<SegmentResult>,
+    /// What the run could not represent well (see [`sampling_warnings`]); the results stand, but
+    /// say these next to them.
+    pub warnings: Vec<String>,
 }
 
 /// Results over one road segment: the steps during which the middle of the wheel base was in
@@ -306,6 +309,7 @@ pub fn ride(
     }
     let asm = vehicle.assemble()?;
     let ss = StateSpace::from_assembly(&asm);
+    let warnings = sampling_warnings(&asm, &ss, profile.spacing_m, speed_kmh, dt_s)?;
     // Each wheel's input: its wheel path through the contact model, dimensioned for its tyre.
     let tyre_context = |wi: usize| crate::road::contact::TyreContext {
         unloaded_radius_m: vehicle.wheels[wi].unloaded_radius_m,
@@ -338,6 +342,15 @@ pub fn ride(
     let keep: Vec<usize> = (0..vehicle.outputs.len())
         .filter(|&i| record_all || vehicle.outputs[i].weighting.is_some() || tyre_outputs.iter().any(|t| t.1 == i))
         .collect();
+    let n_steps = (length - wheelbase) / v / dt_s + 2.0;
+    crate::limits::ride_memory(
+        memory_estimate_bytes(n_steps, keep.len(), vehicle.wheels.len(), profile.len()),
+        &format!(
+            "ride of {:.1} m at {speed_kmh} km/h with a {} ms step ({n_steps:.3e} steps)",
+            length - wheelbase,
+            dt_s * 1e3
+        ),
+    )?;
     let mut sink = SelectiveRecorder {
         keep: keep.clone(),
         ..SelectiveRecorder::default()
@@ -346,6 +359,7 @@ pub fn ride(
     let elevation =
         |x: f64, wheel: usize| crate::road::Profile::elevation_at(&tracks[wheel], profile.start_m, dx, x + x0);
     drive(vehicle, &ss, elevation, v, duration_s, dt_s, &mut sink)?;
+    check_finite(vehicle, &sink.summary)?;
     let fs = 1.0 / dt_s;
     let seats = keep
         .iter()
@@ -416,6 +430,7 @@ pub fn ride(
         working_space,
         outputs,
         segments,
+        warnings,
     };
     let series = if record_all {
         std::mem::take(&mut sink.series)
@@ -423,6 +438,123 @@ pub fn ride(
         Vec::new()
     };
     Ok((ride, series))
+}
+
+/// Bytes a ride holds at its peak: the recorded series (`kept` outputs over `n_steps`), the FFT
+/// weighting of one seat signal at a time (about six `f64` per step: the padded real and complex
+/// spectra), and each wheel's contact-filtered track of `profile_points`.
+pub fn memory_estimate_bytes(n_steps: f64, kept: usize, wheels: usize, profile_points: usize) -> f64 {
+    8.0 * (n_steps * (kept as f64 + 6.0) + (wheels * profile_points) as f64)
+}
+
+/// No NaN or infinity leaves as a result: an output whose statistics are not finite means the
+/// inputs overflowed the arithmetic (elevations or parameters far outside physical values).
+fn check_finite(vehicle: &Vehicle, summary: &Summary) -> Result<(), Error> {
+    for (i, o) in vehicle.outputs.iter().enumerate() {
+        let stats = [summary.rms(i), summary.min[i], summary.max[i], summary.mean(i)];
+        if stats.iter().any(|x| !x.is_finite()) {
+            return Err(Error::Numerical(format!(
+                "output '{}' is not finite (r.m.s. {}, range {} to {}): the road or the model's values overflow                  the arithmetic; check their units and magnitudes",
+                o.name,
+                summary.rms(i),
+                summary.min[i],
+                summary.max[i]
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Oscillating modes sampled by fewer than this many steps per period get a warning.
+pub const MIN_STEPS_PER_PERIOD: f64 = 10.0;
+
+/// What the time grid of a ride can represent. The recursion is exact for a road that is linear
+/// between steps, but a mode faster than the Nyquist frequency `1/(2Δt)` is aliased into every
+/// output it drives (a 25 kHz tyre mode at 1 kHz gives a dynamic load coefficient of 195):
+/// refused, with the step that would do. A mode with fewer than [`MIN_STEPS_PER_PERIOD`] steps per
+/// period, and a road whose points are more than two per step (features shorter than two steps
+/// of travel are sampled, not seen: the road is aliased), give warnings naming the step that
+/// would do.
+pub fn sampling_warnings(
+    asm: &crate::vehicle::Assembly,
+    ss: &StateSpace,
+    road_spacing_m: f64,
+    speed_kmh: f64,
+    dt_s: f64,
+) -> Result<Vec<String>, Error> {
+    let mut warnings = Vec::new();
+    let modes = crate::dynamics::modal_analysis(asm, ss)?;
+    let fastest = modes
+        .modes
+        .iter()
+        .filter_map(|m| m.damped_hz.map(|f| (f, m)))
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    if let Some((f_hz, mode)) = fastest {
+        let nyquist_hz = 0.5 / dt_s;
+        let good_dt_ms = 1e3 / (MIN_STEPS_PER_PERIOD * f_hz);
+        if f_hz >= nyquist_hz {
+            return Err(Error::InvalidRequest(format!(
+                "the mode at {f_hz:.4} Hz ({}) is above the Nyquist frequency {nyquist_hz:.4} Hz of the {} ms step:                  its response would be aliased into every output; use --dt-ms {} or less (or check the stiffness                  and mass values that make it)",
+                mode.dominant_dof,
+                dt_s * 1e3,
+                shown_ms(good_dt_ms)
+            )));
+        }
+        if f_hz * dt_s * MIN_STEPS_PER_PERIOD > 1.0 {
+            warnings.push(format!(
+                "the mode at {f_hz:.2} Hz ({}) has only {:.1} steps per period at {} ms: peaks are under-read;                  --dt-ms {} gives {MIN_STEPS_PER_PERIOD}",
+                mode.dominant_dof,
+                1.0 / (f_hz * dt_s),
+                dt_s * 1e3,
+                shown_ms(good_dt_ms)
+            ));
+        }
+    }
+    let step_m = speed_kmh / 3.6 * dt_s;
+    if step_m > 2.0 * road_spacing_m {
+        warnings.push(format!(
+            "each {} ms step travels {step_m:.4} m at {speed_kmh} km/h, {:.1} road points of {} m: road features              shorter than {:.4} m are sampled, not followed; --dt-ms {} follows every point",
+            dt_s * 1e3,
+            step_m / road_spacing_m,
+            road_spacing_m,
+            2.0 * step_m,
+            shown_ms(road_spacing_m / (speed_kmh / 3.6) * 1e3)
+        ));
+    }
+    Ok(warnings)
+}
+
+/// Steps across an event below which it is refused (it falls between steps).
+pub const MIN_EVENT_STEPS: f64 = 2.0;
+/// Steps across an event below which a warning says its shape is not followed.
+pub const GOOD_EVENT_STEPS: f64 = 10.0;
+
+/// Checks that a ride's steps see an event of `event_length_m`: refused when it is crossed in
+/// fewer than [`MIN_EVENT_STEPS`] steps (a 0.2 m pothole at 100 km/h with a 10 ms step falls
+/// between two steps and reads as a smooth road), a warning below [`GOOD_EVENT_STEPS`].
+pub fn check_event_steps(event_length_m: f64, speed_kmh: f64, dt_s: f64) -> Result<Option<String>, Error> {
+    let step_m = speed_kmh / 3.6 * dt_s;
+    let steps = event_length_m / step_m;
+    let good_dt_ms = event_length_m / GOOD_EVENT_STEPS / (speed_kmh / 3.6) * 1e3;
+    if steps < MIN_EVENT_STEPS {
+        return Err(Error::InvalidRequest(format!(
+            "at {speed_kmh} km/h a {} ms step travels {step_m:.4} m: the {event_length_m} m event is crossed in              {steps:.2} steps and would fall between them; use --dt-ms {} or less",
+            dt_s * 1e3,
+            shown_ms(good_dt_ms)
+        )));
+    }
+    Ok((steps < GOOD_EVENT_STEPS).then(|| {
+        format!(
+            "at {speed_kmh} km/h the {event_length_m} m event is crossed in {steps:.1} steps of {} ms: its shape is              followed coarsely; --dt-ms {} gives {GOOD_EVENT_STEPS}",
+            dt_s * 1e3,
+            shown_ms(good_dt_ms)
+        )
+    }))
+}
+
+/// A time step in ms with three significant digits.
+fn shown_ms(ms: f64) -> String {
+    format!("{}", format!("{ms:.3e}").parse::<f64>().unwrap_or(ms))
 }
 
 /// The road of a single-event ride as a profile for [`profile_ride`]: the event on both wheel
@@ -440,7 +572,10 @@ pub fn event_profile(event: &Event, vehicle: &Vehicle, settings: &RideSettings) 
     let start = wb + settings.lead_in_m;
     let length = start + event.length_m() + wb + settings.settle_s * settings.speed_kmh / 3.6;
     let dx = (event.length_m() / 200.0).clamp(0.001, 0.01);
-    let n = (length / dx).ceil() as usize + 1;
+    let n = crate::limits::profile_points(
+        (length / dx).ceil() + 1.0,
+        &format!("the road for the event at {} km/h", settings.speed_kmh),
+    )?;
     let z: Vec<f64> = (0..n).map(|i| event.height_m(i as f64 * dx - start)).collect();
     crate::road::Profile::pair(0.0, dx, z.clone(), z)
 }

@@ -40,6 +40,7 @@ pub fn batch(a: &BatchArgs) -> anyhow::Result<()> {
             Manifest::read_csv(path, a.vehicles.to_vec(), a.speeds_kmh.to_vec(), contacts)?
         };
         m.segment_m = a.segment_m;
+        m.validate(path)?;
         (m, base)
     } else {
         if !a.vehicles.is_empty() || !a.speeds_kmh.is_empty() || a.segment_m.is_some() {
@@ -60,24 +61,35 @@ pub fn batch(a: &BatchArgs) -> anyhow::Result<()> {
     progress.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     for (job, e) in &s.failed {
-        eprintln!("skipped: {job}: {e}");
+        eprintln!("failed: {job}: {e}");
     }
+    let written: Vec<String> = s.written.iter().map(|p| p.display().to_string()).collect();
     match format {
         Format::Json => super::print_json(&json!({
             "jobs": s.jobs, "ran": s.ran, "skipped_finished": s.skipped, "failed": s.failed.len(),
             "runs": s.runs, "elapsed_s": elapsed, "runs_per_s": s.runs as f64 / elapsed.max(1e-9),
-            "out": out,
-        })),
+            "out": out, "written": written,
+        }))?,
         Format::Table => {
-            println!(
-                "{} jobs ({} run now, {} finished before, {} failed), {} rides in {elapsed:.2} s; tables in {out}/runs.csv|parquet, segments.*, deltas.*",
+            outln!(
+                "{} jobs ({} run now, {} finished before, {} failed), {} rides in {elapsed:.2} s; wrote {}",
                 s.jobs,
                 s.ran,
                 s.skipped,
                 s.failed.len(),
-                s.runs
-            );
-            Ok(())
+                s.runs,
+                written.join(", ")
+            )?;
         }
+    }
+    if s.failed.is_empty() {
+        Ok(())
+    } else {
+        Err(crate::JobsFailed {
+            failed: s.failed.len(),
+            jobs: s.jobs,
+            failures: format!("{out}/failures.csv"),
+        }
+        .into())
     }
 }

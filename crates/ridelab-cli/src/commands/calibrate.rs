@@ -106,7 +106,7 @@ pub fn calibrate(a: &CalibrateArgs) -> anyhow::Result<()> {
             })).collect::<Vec<_>>(),
         })),
         Format::Table => {
-            print_parameters(&c, &start);
+            print_parameters(&c, &start)?;
             let rows: Vec<Vec<String>> = meas
                 .iter()
                 .enumerate()
@@ -120,16 +120,16 @@ pub fn calibrate(a: &CalibrateArgs) -> anyhow::Result<()> {
                     ]
                 })
                 .collect();
-            print!(
+            out!(
                 "{}",
                 render(&["speed_kmh", "metric", "measured", "start", "fitted"], &rows)
-            );
-            println!(
+            )?;
+            outln!(
                 "{} ({} evaluations), RSS {}",
                 c.termination,
                 c.evaluations,
                 num(c.rss, 4)
-            );
+            )?;
             Ok(())
         }
     }
@@ -191,14 +191,14 @@ fn calibrate_signals(a: &CalibrateArgs, path: &str) -> anyhow::Result<()> {
             "parameters": parameters_json(&c, &start, &bounds),
         })),
         Format::Table => {
-            print_parameters(&c, &start);
-            println!(
+            print_parameters(&c, &start)?;
+            outln!(
                 "signals aligned at +{:.3} s; {} ({} evaluations), RSS {}",
                 lag,
                 c.termination,
                 c.evaluations,
                 num(c.rss, 4)
-            );
+            )?;
             Ok(())
         }
     }
@@ -217,7 +217,7 @@ fn parameters_json(c: &Calibration, start: &[f64], bounds: &[Bound]) -> serde_js
         .collect()
 }
 
-fn print_parameters(c: &Calibration, start: &[f64]) {
+fn print_parameters(c: &Calibration, start: &[f64]) -> anyhow::Result<()> {
     let rows: Vec<Vec<String>> = (0..c.names.len())
         .map(|k| {
             vec![
@@ -234,11 +234,12 @@ fn print_parameters(c: &Calibration, start: &[f64]) {
             ]
         })
         .collect();
-    print!(
+    out!(
         "{}",
         render(
             &["parameter", "start", "fitted", "std_error", "identifiable", "note"],
             &rows
         )
-    );
+    )?;
+    Ok(())
 }

@@ -104,7 +104,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             panels.extend(plot_panels(&ch.name, &ch.values_m_s2, record.fs_hz, e, method));
         }
         let svg = ridelab::report::plot::svg(&panels, 900, 300)?;
-        ridelab::report::write_atomic(std::path::Path::new(path), svg.as_bytes())?;
+        ridelab::report::write_output(std::path::Path::new(path), svg.as_bytes())?;
     }
     match a.format {
         Format::Json => {
@@ -114,13 +114,13 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             )
         }
         Format::Table => {
-            println!(
+            outln!(
                 "{}: {} channel(s) at {} Hz, weighting {}",
                 a.file,
                 results.len(),
                 num(record.fs_hz, 5),
                 weighting.as_str()
-            );
+            )?;
             let rows: Vec<Vec<String>> = results
                 .iter()
                 .map(|(n, e)| {
@@ -136,7 +136,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
                     ]
                 })
                 .collect();
-            print!(
+            out!(
                 "{}",
                 render(
                     &[
@@ -151,7 +151,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
                     ],
                     &rows
                 )
-            );
+            )?;
             Ok(())
         }
     }

@@ -13,11 +13,11 @@ const SAPIENZA_A: &str = include_str!("../../../../courses/sapienza-a.toml");
 
 pub fn run(report_path: &str) -> anyhow::Result<()> {
     let started = std::time::Instant::now();
-    println!("ridelab demo — rides of three built-in vehicles, ISO 2631-1 comfort and dynamic tyre forces\n");
+    outln!("ridelab demo — rides of three built-in vehicles, ISO 2631-1 comfort and dynamic tyre forces\n")?;
 
-    println!("1. full-car-8dof-sapienza over hump course A (two 43 mm trapezoidal humps 75 m apart),");
-    println!("   parameter set by speed, against the source's first measured series (MODELS.md §4)");
-    println!("   ridelab ride full-car-8dof-sapienza --road courses/sapienza-a.toml --speed 20,30,40,50,60,70");
+    outln!("1. full-car-8dof-sapienza over hump course A (two 43 mm trapezoidal humps 75 m apart),")?;
+    outln!("   parameter set by speed, against the source's first measured series (MODELS.md §4)")?;
+    outln!("   ridelab ride full-car-8dof-sapienza --road courses/sapienza-a.toml --speed 20,30,40,50,60,70")?;
     let course = ridelab::road::course::parse_course(SAPIENZA_A, "courses/sapienza-a.toml")?;
     let hump = ridelab::road::course::render(&course, "courses/sapienza-a.toml")?;
     let doc = load("full-car-8dof-sapienza")?;
@@ -39,7 +39,7 @@ pub fn run(report_path: &str) -> anyhow::Result<()> {
             ])
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
-    print!(
+    out!(
         "{}",
         render(
             &[
@@ -51,11 +51,11 @@ pub fn run(report_path: &str) -> anyhow::Result<()> {
             ],
             &rows
         )
-    );
+    )?;
 
-    println!("\n2. bus-10dof over a generated ISO 8608 class C road (1 km, two correlated wheel paths)");
-    println!("   ridelab ride bus-10dof --road class:C,seed=1,length=1000 --speed 40,60,80,100 --contact point,cams");
-    let road = super::ride::load_road("class:C,seed=1,length=1000")?;
+    outln!("\n2. bus-10dof over a generated ISO 8608 class C road (1 km, two correlated wheel paths)")?;
+    outln!("   ridelab ride bus-10dof --road class:C,seed=1,length=1000 --speed 40,60,80,100 --contact point,cams")?;
+    let road = super::ride::load_road("class:C,seed=1,length=1000", &Default::default())?;
     let bus = load("bus-10dof")?.resolve(&SetChoice::Base)?;
     let jobs: Vec<(f64, Contact)> = [Contact::Point, Contact::parse("cams")?]
         .into_iter()
@@ -88,14 +88,14 @@ pub fn run(report_path: &str) -> anyhow::Result<()> {
     head.extend(runs[0].0.seats.iter().map(|s| format!("{}_aw", s.name)));
     head.push("front_left_dlc".into());
     let head: Vec<&str> = head.iter().map(String::as_str).collect();
-    print!("{}", render(&head, &rows));
+    out!("{}", render(&head, &rows))?;
 
-    println!("\n3. planar-12dof-iso5982 over class C at 25 mm (500 m): the three contact models of the");
-    println!("   tyre-contact study; Δ = change from point contact");
-    println!(
+    outln!("\n3. planar-12dof-iso5982 over class C at 25 mm (500 m): the three contact models of the")?;
+    outln!("   tyre-contact study; Δ = change from point contact")?;
+    outln!(
         "   ridelab ride planar-12dof-iso5982 --road class:C,seed=3,length=500,spacing=0.025 --speed 60,90,120 --contact point,average,cams"
-    );
-    let road12 = super::ride::load_road("class:C,seed=3,length=500,spacing=0.025")?;
+    )?;
+    let road12 = super::ride::load_road("class:C,seed=3,length=500,spacing=0.025", &Default::default())?;
     let car = load("planar-12dof-iso5982")?.resolve(&SetChoice::Base)?;
     let contacts = [Contact::Point, Contact::parse("average")?, Contact::parse("cams")?];
     let jobs: Vec<(f64, Contact)> = [60.0, 90.0, 120.0]
@@ -125,7 +125,7 @@ pub fn run(report_path: &str) -> anyhow::Result<()> {
             })
         })
         .collect();
-    print!(
+    out!(
         "{}",
         render(
             &[
@@ -138,7 +138,7 @@ pub fn run(report_path: &str) -> anyhow::Result<()> {
             ],
             &rows
         )
-    );
+    )?;
 
     let report_runs: Vec<ReportRun> = runs.iter().map(|(ride, series)| ReportRun { ride, series }).collect();
     let html = ride_report(&RideReport {
@@ -148,12 +148,12 @@ pub fn run(report_path: &str) -> anyhow::Result<()> {
         profile: &road,
         runs: &report_runs,
     })?;
-    ridelab::report::write_atomic(std::path::Path::new(report_path), html.as_bytes())?;
-    println!(
+    ridelab::report::write_output(std::path::Path::new(report_path), html.as_bytes())?;
+    outln!(
         "\nHTML report of the bus runs: {report_path} ({} kB). Done in {:.2} s.",
         html.len() / 1000,
         started.elapsed().as_secs_f64()
-    );
-    println!("More: ridelab models | modes <vehicle> | road iri|psd <profile> | comfort <file.csv> | response");
+    )?;
+    outln!("More: ridelab models | modes <vehicle> | road iri|psd <profile> | comfort <file.csv> | response")?;
     Ok(())
 }

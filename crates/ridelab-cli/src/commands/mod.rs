@@ -39,6 +39,6 @@ pub fn speed_set(set: &str, speed_kmh: f64) -> SetChoice {
 
 /// Prints a JSON value on stdout.
 pub fn print_json(value: &serde_json::Value) -> anyhow::Result<()> {
-    println!("{}", serde_json::to_string_pretty(value)?);
+    outln!("{}", serde_json::to_string_pretty(value)?)?;
     Ok(())
 }

@@ -30,10 +30,10 @@ pub fn run(format: Format) -> anyhow::Result<()> {
     match format {
         Format::Json => super::print_json(&json!({ "models": list })),
         Format::Table => {
-            print!(
+            out!(
                 "{}",
                 render(&["model", "dofs", "wheels", "outputs", "sets", "source"], &rows)
-            );
+            )?;
             Ok(())
         }
     }

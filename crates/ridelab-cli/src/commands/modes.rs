@@ -91,20 +91,20 @@ pub fn run(vehicle: &str, set: Option<&str>, format: Format) -> anyhow::Result<(
             }))
         }
         Format::Table => {
-            println!(
+            outln!(
                 "{} ({} DOF){}",
                 v.name,
                 v.dofs.len(),
                 v.set.as_ref().map_or(String::new(), |s| format!(", set {s}"))
-            );
-            print!("{}", render(&HEADER, &rows(&modal)));
+            )?;
+            out!("{}", render(&HEADER, &rows(&modal)))?;
             let loads: Vec<String> = v
                 .wheels
                 .iter()
                 .zip(&asm.static_tyre_force_n)
                 .map(|(w, f)| format!("{} {:.0} N", w.name, f))
                 .collect();
-            println!("static tyre forces: {}", loads.join(", "));
+            outln!("static tyre forces: {}", loads.join(", "))?;
             Ok(())
         }
     }

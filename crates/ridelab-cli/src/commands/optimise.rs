@@ -100,8 +100,8 @@ pub fn optimise(a: &OptimiseArgs) -> anyhow::Result<()> {
                 .zip(&start)
                 .map(|((b, v), s)| vec![b.name.clone(), num(*s, 6), num(*v, 6), format!("{}:{}", b.lo, b.hi)])
                 .collect();
-            print!("{}", render(&["parameter", "start", "optimum", "bounds"], &rows));
-            println!(
+            out!("{}", render(&["parameter", "start", "optimum", "bounds"], &rows))?;
+            outln!(
                 "{} = {} (mean over {} run(s)); {} evaluations; {}",
                 a.objective,
                 num(o.objective, 5),
@@ -112,12 +112,12 @@ pub fn optimise(a: &OptimiseArgs) -> anyhow::Result<()> {
                 } else {
                     "INFEASIBLE: a constraint is violated"
                 }
-            );
+            )?;
             for c in &o.active_constraints {
-                println!("active constraint: {c}");
+                outln!("active constraint: {c}")?;
             }
             for b in &o.at_bounds {
-                println!("at a bound: {b}");
+                outln!("at a bound: {b}")?;
             }
             Ok(())
         }

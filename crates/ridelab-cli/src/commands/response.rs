@@ -35,12 +35,12 @@ pub fn run(vehicle: &str, road: &str, speeds_kmh: &[f64], set: &str, format: For
         })),
         Format::Table => {
             for (speed, v, r) in &runs {
-                println!(
+                outln!(
                     "{} on an ISO 8608 class {class} road at {} km/h (spectral prediction), set {}",
                     vehicle,
                     num(*speed, 4),
                     v.set.as_deref().unwrap_or("base")
-                );
+                )?;
                 let rows: Vec<Vec<String>> = v
                     .outputs
                     .iter()
@@ -54,8 +54,8 @@ pub fn run(vehicle: &str, road: &str, speeds_kmh: &[f64], set: &str, format: For
                         ]
                     })
                     .collect();
-                print!("{}", render(&["output", "unit", "rms", "aw_m_s2"], &rows));
-                println!();
+                out!("{}", render(&["output", "unit", "rms", "aw_m_s2"], &rows))?;
+                outln!()?;
             }
             Ok(())
         }

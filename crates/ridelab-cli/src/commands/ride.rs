@@ -14,15 +14,14 @@ use ridelab::vehicle;
 use serde_json::json;
 
 /// Reads or makes the road of `--road`: `class:C[,seed=N,length=M,spacing=M]` (two wheel paths),
-/// a course file (`.toml`) or a profile file.
-pub fn load_road(spec: &str) -> anyhow::Result<ridelab::road::Profile> {
+/// a course file (`.toml`) or a profile file read with `read`.
+pub fn load_road(spec: &str, read: &ridelab::road::read::ReadOptions) -> anyhow::Result<ridelab::road::Profile> {
     let bad = |m: String| -> anyhow::Error { ridelab::Error::InvalidRequest(m).into() };
     if let Some(rest) = spec.strip_prefix("class:") {
         let mut parts = rest.split(',');
-        let class = parts
-            .next()
-            .and_then(|c| c.trim().chars().next())
-            .ok_or_else(|| bad(format!("--road '{spec}': no class")))?;
+        let name = parts.next().unwrap_or_default();
+        let class = ridelab::road::synth::RoadSpec::class_of(name)
+            .ok_or_else(|| bad(format!("--road '{spec}': class '{name}': give one of A … H")))?;
         let (mut seed, mut length, mut spacing) = (1u64, 1000.0, 0.05);
         for kv in parts {
             let (k, v) = kv
@@ -31,10 +30,17 @@ pub fn load_road(spec: &str) -> anyhow::Result<ridelab::road::Profile> {
             let num = |v: &str| {
                 v.trim()
                     .parse::<f64>()
-                    .map_err(|_| bad(format!("--road '{spec}': '{v}' is not a number")))
+                    .ok()
+                    .filter(|x| x.is_finite() && *x > 0.0)
+                    .ok_or_else(|| bad(format!("--road '{spec}': {k} '{v}' must be a number > 0")))
             };
             match k.trim() {
-                "seed" => seed = num(v)? as u64,
+                "seed" => {
+                    seed = v
+                        .trim()
+                        .parse::<u64>()
+                        .map_err(|_| bad(format!("--road '{spec}': seed '{v}' must be a whole number ≥ 0")))?
+                }
                 "length" => length = num(v)?,
                 "spacing" => spacing = num(v)?,
                 other => {
@@ -50,10 +56,10 @@ pub fn load_road(spec: &str) -> anyhow::Result<ridelab::road::Profile> {
     if spec.ends_with(".toml") {
         return Ok(ridelab::road::course::read_course(spec)?);
     }
-    Ok(ridelab::road::read::read_profile(spec, &ridelab::road::read::ReadOptions::default())?.0)
+    Ok(super::road::read_file(spec, read)?.0)
 }
 
-/// One run's road profile, ride and (with `--out` or `--report`) output time histories.
+/// One run's road profile, ride and (with `--report`) output time histories.
 type Run = (ridelab::road::Profile, ProfileRide, Vec<Vec<f64>>);
 
 /// What `ridelab ride` drives over.
@@ -70,6 +76,8 @@ pub struct Request<'a> {
     pub vehicle: &'a str,
     /// The road.
     pub source: RoadSource<'a>,
+    /// How to read a profile file given as the road.
+    pub read: ridelab::road::read::ReadOptions,
     /// Contact models, e.g. `point,average,cams` (see [`Contact::parse_list`]).
     pub contact: &'a str,
     /// Speeds, km/h.
@@ -90,30 +98,88 @@ pub struct Request<'a> {
     pub format: Format,
 }
 
+/// The file in an `--out` folder that lists what a finished run wrote; absent while a run writes
+/// (or after one was interrupted), so a folder without it holds an incomplete set.
+pub const OUT_MANIFEST: &str = "ridelab-outputs.json";
+
 /// Runs `ridelab ride` and prints the results.
 pub fn run(q: &Request) -> anyhow::Result<()> {
+    let bad = |m: String| -> anyhow::Error { ridelab::Error::InvalidRequest(m).into() };
     if !(q.dt_ms.is_finite() && q.dt_ms > 0.0) {
-        return Err(ridelab::Error::InvalidRequest(format!("--dt-ms {} must be > 0", q.dt_ms)).into());
+        return Err(bad(format!("--dt-ms {} must be > 0", q.dt_ms)));
     }
+    super::study::check_speeds(q.speeds_kmh)?;
+    if let Some(seg) = q.segment_m
+        && !(seg.is_finite() && seg > 0.0)
+    {
+        return Err(bad(format!("--segment {seg} m must be > 0")));
+    }
+    let dt_s = q.dt_ms / 1000.0;
     let contacts = Contact::parse_list(q.contact)?;
     let doc = vehicle::load(q.vehicle)?;
     let (road, fixed) = match q.source {
         RoadSource::Bump(spec) => (spec, None),
-        RoadSource::Road(spec) => (spec, Some(load_road(spec)?)),
+        RoadSource::Road(spec) => (spec, Some(load_road(spec, &q.read)?)),
     };
     let event = match q.source {
         RoadSource::Bump(spec) => Some(Event::parse(spec)?),
         RoadSource::Road(_) => None,
     };
-    for &speed in q.speeds_kmh {
-        if !(speed.is_finite() && speed > 0.0) {
-            return Err(ridelab::Error::InvalidRequest(format!("--speed {speed} km/h must be > 0")).into());
+    if let (Some(seg), Some(p)) = (q.segment_m, &fixed)
+        && seg < p.spacing_m
+    {
+        return Err(bad(format!(
+            "--segment {seg} m is shorter than the road's spacing {} m",
+            p.spacing_m
+        )));
+    }
+    let mut warnings: Vec<String> = Vec::new();
+    if let Some(e) = &event {
+        for &speed in q.speeds_kmh {
+            warnings.extend(ridelab::ride::check_event_steps(e.length_m(), speed, dt_s)?);
         }
     }
     let jobs: Vec<(f64, Contact)> = contacts
         .iter()
         .flat_map(|c| q.speeds_kmh.iter().map(move |s| (*s, *c)))
         .collect();
+    // Each job's road, made before any run so that a bad request fails at once.
+    let profiles: Vec<ridelab::road::Profile> = jobs
+        .iter()
+        .map(|&(speed, _)| match (&fixed, &event) {
+            (Some(p), _) => Ok(p.clone()),
+            (None, Some(e)) => {
+                let v = doc.resolve(&super::speed_set(q.set, speed))?;
+                event_profile(e, &v, &RideSettings::at_speed(speed))
+            }
+            (None, None) => Err(ridelab::Error::InvalidRequest("give --bump or --road".into())),
+        })
+        .collect::<Result<_, _>>()?;
+    // The report holds every run's series until it is written: bound their sum.
+    if q.report.is_some() {
+        let v = doc.resolve(&super::speed_set(q.set, q.speeds_kmh[0]))?;
+        let total: f64 = jobs
+            .iter()
+            .zip(&profiles)
+            .map(|(&(speed, _), p)| {
+                let steps = (p.length_m() - v.wheelbase_m()).max(0.0) / (speed / 3.6) / dt_s;
+                ridelab::ride::memory_estimate_bytes(steps, v.outputs.len(), v.wheels.len(), p.len())
+            })
+            .sum();
+        ridelab::limits::ride_memory(total, &format!("--report over {} runs", jobs.len()))?;
+    }
+    let out_dir = q.out.map(std::path::Path::new);
+    if let Some(dir) = out_dir {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| ridelab::Error::io(format!("--out {}: cannot create", dir.display()), e))?;
+        ridelab::report::output::clean_stale_temporaries(dir);
+        match std::fs::remove_file(dir.join(OUT_MANIFEST)) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(ridelab::Error::io(dir.join(OUT_MANIFEST).display(), e).into());
+            }
+            _ => {}
+        }
+    }
     // Speeds and contact models run in parallel; the bar is drawn only on a terminal.
     let bar = ProgressBar::new(jobs.len() as u64);
     bar.set_style(
@@ -124,26 +190,48 @@ pub fn run(q: &Request) -> anyhow::Result<()> {
         record_all: q.out.is_some() || q.report.is_some(),
         segment_m: q.segment_m,
     };
-    let results: Vec<anyhow::Result<Run>> = jobs
+    let results: Vec<anyhow::Result<(Run, Vec<String>)>> = jobs
         .par_iter()
-        .map(|&(speed, contact)| {
+        .zip(profiles)
+        .map(|(&(speed, contact), profile)| {
             let v = doc.resolve(&super::speed_set(q.set, speed))?;
-            let profile = match (&fixed, &event) {
-                (Some(p), _) => p.clone(),
-                (None, Some(e)) => event_profile(e, &v, &RideSettings::at_speed(speed))?,
-                (None, None) => return Err(ridelab::Error::InvalidRequest("give --bump or --road".into()).into()),
+            let (ride, mut series) = ridelab::ride::ride(&v, &profile, contact, speed, dt_s, &opts)?;
+            // Each run's files are written as soon as it finishes; its series are kept only for
+            // the report.
+            let written = match out_dir {
+                Some(dir) => write_series(dir, q.vehicle, &ride, &series, contacts.len() > 1, q.out_format)?,
+                None => Vec::new(),
             };
-            let (ride, series) = ridelab::ride::ride(&v, &profile, contact, speed, q.dt_ms / 1000.0, &opts)?;
+            if q.report.is_none() {
+                series = Vec::new();
+            }
             bar.inc(1);
-            Ok((profile, ride, series))
+            Ok(((profile, ride, series), written))
         })
         .collect();
     bar.finish_and_clear();
-    let runs: Vec<Run> = results.into_iter().collect::<anyhow::Result<_>>()?;
-    if let Some(dir) = q.out {
-        for (_, ride, series) in &runs {
-            write_series(dir, q.vehicle, ride, series, contacts.len() > 1, q.out_format)?;
-        }
+    let mut runs: Vec<Run> = Vec::new();
+    let mut written: Vec<String> = Vec::new();
+    for r in results {
+        let (run, files) = r?;
+        runs.push(run);
+        written.extend(files);
+    }
+    if let Some(dir) = out_dir {
+        let listing = json!({
+            "complete": true,
+            "vehicle": q.vehicle, "road": road,
+            "files": written,
+        });
+        ridelab::report::write_output(
+            &dir.join(OUT_MANIFEST),
+            serde_json::to_string_pretty(&listing)?.as_bytes(),
+        )?;
+        eprintln!(
+            "note: wrote {} files to {} (listed in {OUT_MANIFEST})",
+            written.len(),
+            dir.display()
+        );
     }
     if let Some(path) = q.report {
         let first = doc.resolve(&super::speed_set(q.set, q.speeds_kmh[0]))?;
@@ -158,7 +246,7 @@ pub fn run(q: &Request) -> anyhow::Result<()> {
             profile: &runs[0].0,
             runs: &report_runs,
         })?;
-        ridelab::report::write_atomic(std::path::Path::new(path), html.as_bytes())?;
+        ridelab::report::write_output(std::path::Path::new(path), html.as_bytes())?;
     }
     let segment_iri = match q.segment_m {
         Some(seg) => runs
@@ -169,22 +257,42 @@ pub fn run(q: &Request) -> anyhow::Result<()> {
     };
     let lengths: Vec<f64> = runs.iter().map(|r| r.0.length_m()).collect();
     let rides: Vec<ProfileRide> = runs.into_iter().map(|r| r.1).collect();
-    report(q.vehicle, road, &lengths, &rides, &segment_iri, q.format)
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
+    report(q.vehicle, road, &lengths, &rides, &segment_iri, &warnings, q.format)
 }
 
-/// Writes a run's time histories (`t_s` and every output) and their Welch PSDs under `dir`:
-/// `<vehicle>_<speed>kmh[_<contact>]_time.<csv|parquet>` and `…_psd.…`, each written atomically.
+/// A column-name token of a unit: `m/s2` → `m_s2`, `N` → `n`.
+fn unit_token(unit: &str) -> String {
+    unit.replace('/', "_").to_ascii_lowercase()
+}
+
+/// The token of a unit squared, for PSD columns: `m/s2` → `m2_s4`, `N` → `n2`, `rad/s` → `rad2_s2`.
+fn squared_unit_token(unit: &str) -> String {
+    unit.split('/')
+        .map(|part| {
+            let (base, power) = match part.find(|c: char| c.is_ascii_digit()) {
+                Some(i) => (&part[..i], part[i..].parse::<u32>().unwrap_or(1)),
+                None => (part, 1),
+            };
+            format!("{}{}", base.to_ascii_lowercase(), 2 * power)
+        })
+        .collect::<Vec<_>>()
+        .join("_")
+}
+
+/// Writes a run's time histories (`t_s` and every output, `NAME_UNIT`) and their Welch PSDs
+/// (`NAME_psd_UNIT2_per_hz`) under `dir`: `<vehicle>_<speed>kmh[_<contact>]_time.<csv|parquet>` and
+/// `…_psd.…`, each written atomically. Returns the file names written.
 fn write_series(
-    dir: &str,
+    dir: &std::path::Path,
     vehicle: &str,
     ride: &ProfileRide,
     series: &[Vec<f64>],
     name_contact: bool,
     format: TableFormat,
-) -> anyhow::Result<()> {
-    let dir = std::path::Path::new(dir);
-    std::fs::create_dir_all(dir)
-        .map_err(|e| ridelab::Error::InvalidRequest(format!("--out {}: cannot create: {e}", dir.display())))?;
+) -> anyhow::Result<Vec<String>> {
     let stem = std::path::Path::new(vehicle)
         .file_stem()
         .map_or("vehicle".into(), |s| s.to_string_lossy().into_owned());
@@ -196,10 +304,12 @@ fn write_series(
     let n = series.first().map_or(0, Vec::len);
     let mut time = Table::default().number("t_s", (0..n).map(|k| k as f64 * ride.dt_s).collect());
     for (o, s) in ride.outputs.iter().zip(series) {
-        time = time.number(&o.name, s.clone());
+        time = time.number(&format!("{}_{}", o.name, unit_token(o.unit)), s.clone());
     }
     let ext = format.extension();
-    time.write(&dir.join(format!("{base}_time.{ext}")), format)?;
+    let time_file = format!("{base}_time.{ext}");
+    time.write(&dir.join(&time_file), format)?;
+    drop(time);
     let nseg = (n / 8).max(16).next_power_of_two().min(1 << 14).min(n.max(2));
     let mut psd = Table::default();
     for (i, (o, s)) in ride.outputs.iter().zip(series).enumerate() {
@@ -207,10 +317,11 @@ fn write_series(
         if i == 0 {
             psd = psd.number("frequency_hz", f);
         }
-        psd = psd.number(&format!("{}_psd", o.name), g);
+        psd = psd.number(&format!("{}_psd_{}_per_hz", o.name, squared_unit_token(o.unit)), g);
     }
-    psd.write(&dir.join(format!("{base}_psd.{ext}")), format)?;
-    Ok(())
+    let psd_file = format!("{base}_psd.{ext}");
+    psd.write(&dir.join(&psd_file), format)?;
+    Ok(vec![time_file, psd_file])
 }
 
 /// Prints rides as one JSON document or as tables.
@@ -220,9 +331,13 @@ pub fn report(
     lengths_m: &[f64],
     runs: &[ProfileRide],
     segment_iri: &[Vec<Roughness>],
+    warnings: &[String],
     format: Format,
 ) -> anyhow::Result<()> {
     for r in runs {
+        for w in &r.warnings {
+            eprintln!("warning: {} km/h, {}: {w}", r.speed_kmh, r.contact.name());
+        }
         for s in &r.seats {
             for w in &s.comfort.warnings {
                 eprintln!("warning: {} km/h, {}: {w}", r.speed_kmh, s.name);
@@ -231,9 +346,10 @@ pub fn report(
     }
     match format {
         Format::Json => super::print_json(&json!({
-            "vehicle": vehicle, "road": road,
+            "vehicle": vehicle, "road": road, "warnings": warnings,
             "runs": runs.iter().zip(lengths_m).enumerate().map(|(ri, (r, length))| json!({
                 "speed_kmh": r.speed_kmh, "road_length_m": length, "set": r.set, "contact": r.contact.name(), "duration_s": r.duration_s, "dt_s": r.dt_s,
+                "warnings": r.warnings,
                 "seats": r.seats.iter().map(|s| json!({
                     "name": s.name, "weighting": s.comfort.weighting.as_str(), "aw_m_s2": s.comfort.aw_m_s2,
                     "vdv_m_s175": s.comfort.vdv_m_s175, "mtvv_m_s2": s.comfort.mtvv_m_s2, "peak_m_s2": s.comfort.peak_m_s2, "crest_factor": s.comfort.crest_factor,
@@ -263,7 +379,7 @@ pub fn report(
         })),
         Format::Table => {
             for (ri, (r, length)) in runs.iter().zip(lengths_m).enumerate() {
-                println!(
+                outln!(
                     "{} over {road} ({:.1} m) at {} km/h, set {}, contact {}, {:.1} s",
                     vehicle,
                     length,
@@ -271,7 +387,7 @@ pub fn report(
                     r.set.as_deref().unwrap_or("base"),
                     r.contact.name(),
                     r.duration_s
-                );
+                )?;
                 let seats: Vec<Vec<String>> = r
                     .seats
                     .iter()
@@ -287,7 +403,7 @@ pub fn report(
                         ]
                     })
                     .collect();
-                print!(
+                out!(
                     "{}",
                     render(
                         &[
@@ -301,7 +417,7 @@ pub fn report(
                         ],
                         &seats
                     )
-                );
+                )?;
                 let tyres: Vec<Vec<String>> = r
                     .tyres
                     .iter()
@@ -319,20 +435,20 @@ pub fn report(
                         ]
                     })
                     .collect();
-                print!(
+                out!(
                     "{}",
                     render(&["wheel", "static_n", "tyre_force_rms_n", "dlc", "contact"], &tyres)
-                );
+                )?;
                 for t in r.tyres.iter().filter(|t| t.cam.is_some()) {
                     if let Some(c) = t.cam {
-                        println!(
+                        outln!(
                             "cams under {}: a_e {:.3} m, b_e {:.3} m, order {}, tandem base {:.1} mm",
                             t.wheel,
                             c.semi_length_m,
                             c.semi_height_m,
                             c.order,
                             c.base_m * 1000.0
-                        );
+                        )?;
                     }
                 }
                 if r.axles.iter().any(|a| a.wheels.len() > 1) {
@@ -348,7 +464,7 @@ pub fn report(
                             ]
                         })
                         .collect();
-                    print!("{}", render(&["axle", "static_n", "tyre_force_rms_n", "dlc"], &axles));
+                    out!("{}", render(&["axle", "static_n", "tyre_force_rms_n", "dlc"], &axles))?;
                 }
                 if !r.working_space.is_empty() {
                     let ws: Vec<Vec<String>> = r
@@ -363,21 +479,21 @@ pub fn report(
                             ]
                         })
                         .collect();
-                    print!("{}", render(&["suspension", "max_mm", "min_mm", "travel_mm"], &ws));
+                    out!("{}", render(&["suspension", "max_mm", "min_mm", "travel_mm"], &ws))?;
                 }
                 if r.tyres.iter().any(|t| t.min_total_force_n < 0.0) {
-                    println!(
+                    outln!(
                         "note: a tyre would have to pull on the road; the linear model cannot represent the lift-off"
-                    );
+                    )?;
                 }
                 if let Some(rows) = segment_rows(r, segment_iri.get(ri)) {
                     let mut head = vec!["start_m".to_string(), "end_m".into(), "iri_m_per_km".into()];
                     head.extend(r.seats.iter().map(|s| format!("{}_aw_m_s2", s.name)));
                     head.extend(r.tyres.iter().map(|t| format!("{}_rms_n", t.wheel)));
                     let head: Vec<&str> = head.iter().map(String::as_str).collect();
-                    print!("{}", render(&head, &rows));
+                    out!("{}", render(&head, &rows))?;
                 }
-                println!();
+                outln!()?;
             }
             Ok(())
         }

@@ -9,16 +9,17 @@ use ridelab::roughness::iri::{IN_PER_MI_PER_M_PER_KM, Roughness, roughness};
 use ridelab::roughness::iso8608::{self, N0};
 use serde_json::json;
 
-/// How to read a profile file.
-#[derive(clap::Args, Clone)]
-pub struct ProfileArgs {
-    /// Profile file: CSV or whitespace-separated text, optional header and distance column.
-    pub profile: String,
+/// How to read a profile file: the options of every command that reads one.
+#[derive(clap::Args, Clone, Default)]
+pub struct ReadArgs {
     /// Unit of the elevations (m, mm, in, ft); default from the header, else m.
     #[arg(long)]
     pub units: Option<String>,
-    /// Resample an irregularly spaced file onto this spacing (m).
+    /// Unit of the distance column (m, mm, in, ft); default from the header, else m.
     #[arg(long)]
+    pub distance_units: Option<String>,
+    /// Resample an irregularly spaced file onto this spacing (m).
+    #[arg(long, allow_negative_numbers = true)]
     pub resample: Option<f64>,
     /// Interpolate across invalid points (blank, NaN, sentinel) instead of refusing the file.
     #[arg(long)]
@@ -27,45 +28,72 @@ pub struct ProfileArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub sentinel: Option<f64>,
     /// Spacing (m) of a file without a distance column.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub spacing: Option<f64>,
+}
+
+impl ReadArgs {
+    /// The library's reading options; the option values are checked here.
+    pub fn options(&self) -> anyhow::Result<ReadOptions> {
+        let unit = |option: &str, value: &Option<String>| {
+            value
+                .as_deref()
+                .map(|u| LengthUnit::parse(u).ok_or_else(|| bad(format!("{option} '{u}': use m, mm, in or ft"))))
+                .transpose()
+        };
+        let opt = ReadOptions {
+            unit: unit("--units", &self.units)?,
+            distance_unit: unit("--distance-units", &self.distance_units)?,
+            resample_m: self.resample,
+            bridge_gaps: self.bridge_gaps,
+            sentinel: self.sentinel,
+            spacing_m: self.spacing,
+        };
+        opt.check()?;
+        Ok(opt)
+    }
+}
+
+/// A profile file and how to read it.
+#[derive(clap::Args, Clone)]
+pub struct ProfileArgs {
+    /// Profile file: CSV or whitespace-separated text, optional header and distance column.
+    pub profile: String,
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 fn bad(msg: String) -> anyhow::Error {
     ridelab::Error::InvalidRequest(msg).into()
 }
 
-/// Reads the profile named by the arguments.
-pub fn load(a: &ProfileArgs) -> anyhow::Result<(Profile, ReadReport)> {
-    let unit = a
-        .units
-        .as_deref()
-        .map(|u| LengthUnit::parse(u).ok_or_else(|| bad(format!("--units '{u}': use m, mm, in or ft"))))
-        .transpose()?;
-    let opt = ReadOptions {
-        unit,
-        resample_m: a.resample,
-        bridge_gaps: a.bridge_gaps,
-        sentinel: a.sentinel,
-        spacing_m: a.spacing,
-    };
-    let (p, report) = read_profile(&a.profile, &opt)?;
+/// Reads a profile file and says on stderr what the reader did besides reading (bridged gaps,
+/// resampling) and every plausibility warning.
+pub fn read_file(path: &str, opt: &ReadOptions) -> anyhow::Result<(Profile, ReadReport)> {
+    let (p, report) = read_profile(path, opt)?;
     if report.bridged_points > 0 {
         eprintln!(
-            "note: {}: bridged {} invalid point(s) by linear interpolation",
-            a.profile, report.bridged_points
+            "note: {path}: bridged {} invalid point(s) by linear interpolation",
+            report.bridged_points
         );
     }
     if report.resampled {
         eprintln!(
-            "note: {}: resampled {} irregular points onto {} points at {} m",
-            a.profile,
+            "note: {path}: resampled {} irregular points onto {} points at {} m",
             report.original_points,
             p.len(),
             p.spacing_m
         );
     }
+    for w in &report.warnings {
+        eprintln!("warning: {path}: {w}");
+    }
     Ok((p, report))
+}
+
+/// Reads the profile named by the arguments.
+pub fn load(a: &ProfileArgs) -> anyhow::Result<(Profile, ReadReport)> {
+    read_file(&a.profile, &a.read.options()?)
 }
 
 pub fn info(a: &ProfileArgs, format: Format) -> anyhow::Result<()> {
@@ -86,10 +114,13 @@ pub fn info(a: &ProfileArgs, format: Format) -> anyhow::Result<()> {
             "length_m": p.length_m(), "spacing_m": p.spacing_m, "wheel_paths": tracks.len(),
             "bridged_points": report.bridged_points, "resampled": report.resampled,
             "original_points": report.original_points, "spacing_irregularity": report.spacing_irregularity,
+            "elevation_unit": report.elevation_unit.map(|u| u.0.name()),
+            "distance_unit": report.distance_unit.map(|u| u.0.name()),
+            "warnings": report.warnings,
             "tracks": tracks.iter().map(|(n, lo, hi)| json!({"name": n, "min_elevation_m": lo, "max_elevation_m": hi})).collect::<Vec<_>>(),
         })),
         Format::Table => {
-            println!(
+            outln!(
                 "{}: {} points, {} – {} m ({} m) at {} m, {} wheel path(s)",
                 a.profile,
                 p.len(),
@@ -98,14 +129,15 @@ pub fn info(a: &ProfileArgs, format: Format) -> anyhow::Result<()> {
                 num(p.length_m(), 6),
                 p.spacing_m,
                 tracks.len()
-            );
+            )?;
             for (n, lo, hi) in &tracks {
-                println!("  {n}: elevation {lo:.4} to {hi:.4} m (range {:.4} m)", hi - lo);
+                outln!("  {n}: elevation {lo:.4} to {hi:.4} m (range {:.4} m)", hi - lo)?;
             }
-            println!(
+            outln!(
                 "  bridged points: {}, resampled: {}",
-                report.bridged_points, report.resampled
-            );
+                report.bridged_points,
+                report.resampled
+            )?;
             Ok(())
         }
     }
@@ -140,11 +172,20 @@ fn roughness_json(r: &Roughness) -> serde_json::Value {
 }
 
 pub fn iri(a: &ProfileArgs, segment_m: f64, format: Format) -> anyhow::Result<()> {
-    let (p, _) = load(a)?;
-    let (segments, overall) = roughness(&p, segment_m)?;
+    let (p, report) = load(a)?;
+    let (segments, overall) = roughness(&p, segment_m).map_err(|e| match e {
+        ridelab::Error::InvalidRequest(m) => ridelab::Error::InvalidRequest(format!("--segment: {m}")),
+        e => e,
+    })?;
+    let mut warnings = report.warnings.clone();
+    let worst = overall.iri_left_m_per_km.max(overall.iri_right_m_per_km.unwrap_or(0.0));
+    if let Some(w) = ridelab::roughness::iri::plausibility_warning(worst) {
+        eprintln!("warning: {}: {w}", a.profile);
+        warnings.push(w);
+    }
     match format {
         Format::Json => super::print_json(&json!({
-            "file": a.profile, "segment_m": segment_m,
+            "file": a.profile, "segment_m": segment_m, "warnings": warnings,
             "segments": segments.iter().map(roughness_json).collect::<Vec<_>>(),
             "overall": roughness_json(&overall),
         })),
@@ -158,7 +199,7 @@ pub fn iri(a: &ProfileArgs, segment_m: f64, format: Format) -> anyhow::Result<()
                     format!("{:.3}", r.iri_left_m_per_km),
                 ];
                 if two {
-                    v.push(format!("{:.3}", r.iri_right_m_per_km.unwrap_or(f64::NAN)));
+                    v.push(r.iri_right_m_per_km.map_or("-".into(), |x| format!("{x:.3}")));
                     v.push(format!("{:.3}", r.mri_m_per_km));
                     v.push(format!("{:.3}", r.hri_m_per_km));
                 }
@@ -185,7 +226,7 @@ pub fn iri(a: &ProfileArgs, segment_m: f64, format: Format) -> anyhow::Result<()
             } else {
                 vec!["segment", "start_m", "end_m", "iri_m_per_km", "rn"]
             };
-            print!("{}", render(&header, &rows));
+            out!("{}", render(&header, &rows))?;
             Ok(())
         }
     }
@@ -201,7 +242,7 @@ pub fn psd(a: &ProfileArgs, plot: Option<&str>, format: Format) -> anyhow::Resul
             p.spacing_m,
         );
         let svg = ridelab::report::plot::svg(&[panel], 900, 500)?;
-        ridelab::report::write_atomic(std::path::Path::new(path), svg.as_bytes())?;
+        ridelab::report::write_output(std::path::Path::new(path), svg.as_bytes())?;
     }
     let one = |f: &iso8608::Iso8608Fit| {
         json!({
@@ -243,10 +284,10 @@ pub fn psd(a: &ProfileArgs, plot: Option<&str>, format: Format) -> anyhow::Resul
                     ]
                 })
                 .collect();
-            print!(
+            out!(
                 "{}",
                 render(&["track", "gd_n0_m3", "waviness", "gd_n0_w2_m3", "class"], &rows)
-            );
+            )?;
             Ok(())
         }
     }
@@ -259,31 +300,31 @@ pub struct GenerateArgs {
     #[arg(long, conflicts_with = "gd_n0")]
     pub class: Option<char>,
     /// Explicit Gd(n0) in m³ (with --waviness).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub gd_n0: Option<f64>,
     /// Waviness w for --gd-n0.
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
     pub waviness: f64,
     /// Length, m.
-    #[arg(long, default_value_t = 1000.0)]
+    #[arg(long, default_value_t = 1000.0, allow_negative_numbers = true)]
     pub length: f64,
     /// Spacing, m.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, allow_negative_numbers = true)]
     pub spacing: f64,
     /// Wheel paths: 1 or 2.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     pub tracks: usize,
     /// Track width for the two-path coherence, m.
-    #[arg(long, default_value_t = 1.5)]
+    #[arg(long, default_value_t = 1.5, allow_negative_numbers = true)]
     pub track_width: f64,
     /// Lowest spatial frequency, cycles/m.
-    #[arg(long, default_value_t = 0.011)]
+    #[arg(long, default_value_t = 0.011, allow_negative_numbers = true)]
     pub n_min: f64,
     /// Highest spatial frequency, cycles/m (clipped to the Nyquist frequency).
-    #[arg(long, default_value_t = 2.83)]
+    #[arg(long, default_value_t = 2.83, allow_negative_numbers = true)]
     pub n_max: f64,
     /// Random seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     pub seed: u64,
     /// fft (fast) or cosines (direct sum).
     #[arg(long, default_value = "fft")]
@@ -331,8 +372,8 @@ pub fn generate_road(g: &GenerateArgs) -> anyhow::Result<()> {
 fn write_profile(p: &Profile, output: Option<&str>) -> anyhow::Result<()> {
     let csv = to_csv(p);
     match output {
-        Some(path) => ridelab::report::write_atomic(std::path::Path::new(path), csv.as_bytes())?,
-        None => print!("{csv}"),
+        Some(path) => ridelab::report::write_output(std::path::Path::new(path), csv.as_bytes())?,
+        None => out!("{csv}")?,
     }
     Ok(())
 }

@@ -15,6 +15,8 @@ pub struct RoadArgs<'a> {
     pub road: Option<&'a str>,
     /// `--bump`: an event.
     pub bump: Option<&'a str>,
+    /// How to read a profile file given as `--road`.
+    pub read: ridelab::road::read::ReadOptions,
 }
 
 /// A road for a vehicle at a speed.
@@ -29,7 +31,7 @@ impl RoadInput {
     /// Reads `--road` or parses `--bump`.
     pub fn from_args(a: &RoadArgs) -> anyhow::Result<Self> {
         match (a.road, a.bump) {
-            (Some(r), None) => Ok(RoadInput::Fixed(super::ride::load_road(r)?)),
+            (Some(r), None) => Ok(RoadInput::Fixed(super::ride::load_road(r, &a.read)?)),
             (None, Some(b)) => Ok(RoadInput::Bump(Event::parse(b)?)),
             _ => Err(Error::InvalidRequest("give one of --road or --bump".into()).into()),
         }

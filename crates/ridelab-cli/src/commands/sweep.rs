@@ -93,7 +93,7 @@ pub fn sweep(a: &SweepArgs) -> anyhow::Result<()> {
             Some("parquet") => table.write(p, TableFormat::Parquet)?,
             Some("json") => {
                 let doc = table_json(&table);
-                ridelab::report::write_atomic(p, serde_json::to_string_pretty(&doc)?.as_bytes())?;
+                ridelab::report::write_output(p, serde_json::to_string_pretty(&doc)?.as_bytes())?;
             }
             _ => {
                 return Err(Error::InvalidRequest(format!("--out {path}: use a .csv, .parquet or .json file")).into());
@@ -106,7 +106,7 @@ pub fn sweep(a: &SweepArgs) -> anyhow::Result<()> {
             let panels: Vec<Panel> = (0..grid.len()).map(|gi| metric_panel(&grid, &runs, gi, m)).collect();
             let svg = ridelab::report::plot::svg(&panels, 900, 360)?;
             let file = std::path::Path::new(dir).join(format!("{}.svg", m.replace(['/', '\\'], "_")));
-            ridelab::report::write_atomic(&file, svg.as_bytes())?;
+            ridelab::report::write_output(&file, svg.as_bytes())?;
         }
     }
     match a.format {
@@ -139,12 +139,12 @@ pub fn sweep(a: &SweepArgs) -> anyhow::Result<()> {
                 .collect();
             let head: Vec<&str> = head.iter().map(String::as_str).collect();
             if rows.len() > 40 {
-                print!("{}", render(&head, &rows[..20]));
-                println!("… {} more rows", rows.len() - 20);
+                out!("{}", render(&head, &rows[..20]))?;
+                outln!("… {} more rows", rows.len() - 20)?;
             } else {
-                print!("{}", render(&head, &rows));
+                out!("{}", render(&head, &rows))?;
             }
-            println!("{} runs in {elapsed:.2} s", runs.len());
+            outln!("{} runs in {elapsed:.2} s", runs.len())?;
             Ok(())
         }
     }

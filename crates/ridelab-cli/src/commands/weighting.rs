@@ -50,13 +50,13 @@ pub fn run(name: &str, fs_hz: f64, format: Format) -> anyhow::Result<()> {
             "realisation_error_db": err_db, "realisation_error_at_hz": at,
         })),
         Format::Table => {
-            println!(
+            outln!(
                 "{} at {} Hz: largest deviation of the digital cascade {:.3} dB at {:.1} Hz",
                 w.as_str(),
                 num(fs_hz, 5),
                 err_db,
                 at
-            );
+            )?;
             let table: Vec<Vec<String>> = rows
                 .iter()
                 .map(|r| {
@@ -70,10 +70,10 @@ pub fn run(name: &str, fs_hz: f64, format: Format) -> anyhow::Result<()> {
                     ]
                 })
                 .collect();
-            print!(
+            out!(
                 "{}",
                 render(&["nominal_hz", "analog", "digital", "error_db", "iso_table"], &table)
-            );
+            )?;
             Ok(())
         }
     }

@@ -1,5 +1,8 @@
 //! Numeric tables (named columns of f64, plus optional text columns) written as CSV or as
 //! Apache Parquet (arrow-rs `parquet` with its Arrow writer, uncompressed), always atomically.
+//! A number that is not finite (a quantity that does not apply, such as the right wheel path's
+//! IRI of a one-track road) is written as missing — an empty CSV cell, a Parquet null — never as
+//! `NaN` or `inf`.
 
 use crate::error::Error;
 use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray};
@@ -85,7 +88,10 @@ impl Table {
             .map_err(fail)?;
         for k in 0..n {
             w.write_record(self.columns.iter().map(|(_, c)| match c {
-                Column::Number(v) => v[k].to_string(),
+                // `Debug` is the shortest text that reads back to the same number, with an exponent
+                // for tiny and huge magnitudes (`Display` would write 1e-20 with 20 decimals).
+                Column::Number(v) if v[k].is_finite() => format!("{:?}", v[k]),
+                Column::Number(_) => String::new(),
                 Column::Text(v) => v[k].clone(),
             }))
             .map_err(fail)?;
@@ -93,18 +99,16 @@ impl Table {
         w.into_inner().map_err(|e| Error::Numerical(format!("CSV: {e}")))
     }
 
-    /// Parquet bytes: one row group per 64 Ki rows, Float64 and Utf8 columns, not nullable.
+    /// Parquet bytes: one row group per 64 Ki rows, Float64 columns (nullable: a non-finite value
+    /// is null) and Utf8 columns.
     pub fn to_parquet(&self) -> Result<Vec<u8>, Error> {
         self.rows()?;
         let fields: Vec<Field> = self
             .columns
             .iter()
-            .map(|(name, c)| {
-                let t = match c {
-                    Column::Number(_) => DataType::Float64,
-                    Column::Text(_) => DataType::Utf8,
-                };
-                Field::new(name, t, false)
+            .map(|(name, c)| match c {
+                Column::Number(v) => Field::new(name, DataType::Float64, v.iter().any(|x| !x.is_finite())),
+                Column::Text(_) => Field::new(name, DataType::Utf8, false),
             })
             .collect();
         let schema = Arc::new(Schema::new(fields));
@@ -113,7 +117,9 @@ impl Table {
             .iter()
             .map(|(_, c)| -> ArrayRef {
                 match c {
-                    Column::Number(v) => Arc::new(Float64Array::from(v.clone())),
+                    Column::Number(v) => {
+                        Arc::new(v.iter().map(|x| x.is_finite().then_some(*x)).collect::<Float64Array>())
+                    }
                     Column::Text(v) => Arc::new(StringArray::from(v.clone())),
                 }
             })
@@ -137,6 +143,6 @@ impl Table {
             TableFormat::Csv => self.to_csv()?,
             TableFormat::Parquet => self.to_parquet()?,
         };
-        super::write_atomic(path, &bytes)
+        super::write_output(path, &bytes)
     }
 }

@@ -32,10 +32,18 @@ pub fn parse_erd(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Profile
             )
         })
     };
-    let nchan = num(0, "number of channels")? as usize;
-    let npts = num(1, "number of points")? as usize;
+    let nchan_announced = num(0, "number of channels")?;
+    let npts_announced = num(1, "number of points")?;
     let dx = num(5, "spacing")?;
-    if nchan == 0 || npts < 2 || !(dx.is_finite() && dx > 0.0) {
+    if !(1.0..=64.0).contains(&nchan_announced) || nchan_announced.fract() != 0.0 {
+        return Err(err(
+            2,
+            format!("format line: {nchan_announced} channels: need a whole number from 1 to 64"),
+        ));
+    }
+    let nchan = nchan_announced as usize;
+    let npts = crate::limits::profile_points(npts_announced, &format!("{origin}: line 2: the format line"))?;
+    if npts_announced.fract() != 0.0 || npts < 2 || !(dx.is_finite() && dx > 0.0) {
         return Err(err(
             2,
             format!("format line: {nchan} channels, {npts} points, spacing {dx}: need ≥ 1, ≥ 2, > 0"),
@@ -60,7 +68,8 @@ pub fn parse_erd(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Profile
         }
     }
     let end = end.ok_or_else(|| err(lines.len(), "no END line closes the header".into()))?;
-    let mut values: Vec<(usize, f64)> = Vec::with_capacity(npts * nchan);
+    // Not allocated from the announced size: the data must prove it.
+    let mut values: Vec<(usize, f64)> = Vec::new();
     for (i, l) in lines.iter().enumerate().skip(end + 1) {
         for cell in l
             .split(|c: char| c.is_whitespace() || c == ',')
@@ -110,9 +119,17 @@ pub fn parse_erd(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Profile
             },
         }
     };
-    let x_scale = LengthUnit::parse(&xunits).map_or(1.0, LengthUnit::to_m);
+    let x_scale = match opt.distance_unit {
+        Some(u) => u.to_m(),
+        None => LengthUnit::parse(&xunits).map(LengthUnit::to_m).ok_or_else(|| {
+            Error::Data(format!(
+                "{origin}: XUNITS '{xunits}' is not a length unit (m, mm, in, ft); give --distance-units"
+            ))
+        })?,
+    };
     let channel = |c: usize| -> Result<(Vec<f64>, usize), Error> {
         let s = scale_of(c)?;
+        let max = super::read::MAX_ELEVATION_M;
         let mut out = Vec::with_capacity(npts);
         for k in 0..npts {
             let (line, v) = values[k * nchan + c];
@@ -123,21 +140,53 @@ pub fn parse_erd(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Profile
                     format!("channel {}: {v} is not a valid elevation; use --bridge-gaps", c + 1),
                 ));
             }
+            if valid && (v * s).abs() > max {
+                return Err(err(
+                    line,
+                    format!(
+                        "channel {}: {v} is not a road elevation (more than {max} m from the datum); if it marks an invalid point, give --sentinel {v}",
+                        c + 1
+                    ),
+                ));
+            }
             out.push(valid.then_some(v * s));
         }
         bridge(&out).ok_or_else(|| Error::Data(format!("{origin}: channel {} has no valid point", c + 1)))
     };
     let (l, bl) = channel(left)?;
-    let report = |b| ReadReport {
-        bridged_points: b,
-        original_points: npts,
-        ..ReadReport::default()
-    };
-    match right {
+    let (profile, bridged) = match right {
         Some(r) => {
             let (rv, br) = channel(r)?;
-            Ok((Profile::pair(0.0, dx * x_scale, l, rv)?, report(bl + br)))
+            (Profile::pair(0.0, dx * x_scale, l, rv)?, bl + br)
         }
-        None => Ok((Profile::single(0.0, dx * x_scale, l)?, report(bl))),
-    }
+        None => (Profile::single(0.0, dx * x_scale, l)?, bl),
+    };
+    let unit = match opt.unit {
+        Some(u) => (u, "option"),
+        None => (
+            units
+                .get(left)
+                .and_then(|u| LengthUnit::parse(u))
+                .unwrap_or(LengthUnit::M),
+            if units.get(left).is_some() { "header" } else { "default" },
+        ),
+    };
+    let report = ReadReport {
+        bridged_points: bridged,
+        original_points: npts,
+        elevation_unit: Some(unit),
+        distance_unit: Some((
+            opt.distance_unit
+                .or(LengthUnit::parse(&xunits))
+                .unwrap_or(LengthUnit::M),
+            if opt.distance_unit.is_some() {
+                "option"
+            } else {
+                "header"
+            },
+        )),
+        warnings: super::read::plausibility(&profile, unit.0, unit.1),
+        ..ReadReport::default()
+    };
+    Ok((profile, report))
 }

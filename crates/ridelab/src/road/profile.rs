@@ -64,6 +64,14 @@ impl Profile {
                     t[i]
                 )));
             }
+            let max = super::read::MAX_ELEVATION_M;
+            if let Some(i) = t.iter().position(|v| v.abs() > max) {
+                return Err(Error::Data(format!(
+                    "{name} wheel path: point {i} at {:.3} m is {} m, more than {max} m from the datum: not a road elevation",
+                    self.distance_m(i),
+                    t[i]
+                )));
+            }
         }
         Ok(())
     }

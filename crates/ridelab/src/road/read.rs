@@ -1,12 +1,19 @@
 //! Profile files: CSV or whitespace-separated text with an optional header and an optional
-//! distance column, one or two elevation columns, in m, mm, in or ft (METHODS.md §1), and the
-//! writer of the same CSV form.
+//! distance column, one or two elevation columns, in m, mm, in or ft, and the writer of the same
+//! CSV form.
 //!
 //! Header matching is tolerant: a distance column is one named `distance`, `dist`, `x`,
 //! `station`, `chainage` or `s` (with an optional unit suffix such as `_m` or ` [m]`); elevation
 //! columns are `left`/`right` (or `l`/`r`, `left_elevation`, …) or any other single column. A unit
-//! suffix on the elevation columns (`_mm`, `[mm]`, `(in)`, `_ft`) sets their unit unless the
-//! caller gives one. Files without a header are read as `distance elevation [elevation]`.
+//! suffix sets the unit of its column — on the elevations (`_mm`, `[mm]`, `(in)`, `_ft`) and on
+//! the distance (`distance_ft`, `station [mm]`) alike — unless the caller gives one. Files without
+//! a header are read as `distance elevation [elevation]`. A UTF-8 byte-order mark is skipped.
+//!
+//! The reader refuses rather than guesses: a column that increases steadily is never read as
+//! elevations, an elevation more than [`MAX_ELEVATION_M`] from the datum is refused (a sentinel
+//! or a corrupt cell), and a profile that reads but does not look like a road in the unit used
+//! (r.m.s. slope above [`MAX_PLAUSIBLE_RMS_SLOPE`], millimetres read as metres) comes with a
+//! warning that names the likely unit ([`plausibility`]).
 
 use super::profile::{Profile, resample_linear};
 use crate::error::Error;
@@ -35,6 +42,16 @@ impl LengthUnit {
         }
     }
 
+    /// The unit's symbol.
+    pub fn name(self) -> &'static str {
+        match self {
+            LengthUnit::M => "m",
+            LengthUnit::Mm => "mm",
+            LengthUnit::In => "in",
+            LengthUnit::Ft => "ft",
+        }
+    }
+
     /// Parses `m`, `mm`, `in`, `ft`.
     pub fn parse(s: &str) -> Option<Self> {
         match s.trim().to_ascii_lowercase().as_str() {
@@ -47,11 +64,13 @@ impl LengthUnit {
     }
 }
 
-/// What to do with an irregular distance column or invalid points.
+/// How to read a profile file: units, irregular spacing and invalid points.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ReadOptions {
     /// Unit of the elevations (overrides a unit in the header).
     pub unit: Option<LengthUnit>,
+    /// Unit of the distance column (overrides a unit in the header; default m).
+    pub distance_unit: Option<LengthUnit>,
     /// Resample irregular spacing onto this grid (m); `None` refuses irregular files.
     pub resample_m: Option<f64>,
     /// Bridge invalid points (blank, NaN, sentinel) by linear interpolation instead of refusing.
@@ -60,6 +79,27 @@ pub struct ReadOptions {
     pub sentinel: Option<f64>,
     /// Spacing for a file without a distance column, m.
     pub spacing_m: Option<f64>,
+}
+
+impl ReadOptions {
+    /// Checks the options themselves (before any file is read); messages name the CLI option.
+    pub fn check(&self) -> Result<(), Error> {
+        for (option, value) in [("--resample", self.resample_m), ("--spacing", self.spacing_m)] {
+            if let Some(v) = value
+                && !(v.is_finite() && v > 0.0)
+            {
+                return Err(Error::InvalidRequest(format!("{option} {v} m must be a spacing > 0")));
+            }
+        }
+        if let Some(s) = self.sentinel
+            && !s.is_finite()
+        {
+            return Err(Error::InvalidRequest(format!(
+                "--sentinel {s}: give a finite value (NaN and blanks are always invalid points)"
+            )));
+        }
+        Ok(())
+    }
 }
 
 /// What the reader did besides reading.
@@ -73,8 +113,19 @@ pub struct ReadReport {
     pub original_points: usize,
     /// Largest relative deviation of the file's spacing from its mean.
     pub spacing_irregularity: f64,
+    /// Elevation unit used, and where it came from (`"header"`, `"option"` or `"default"`).
+    pub elevation_unit: Option<(LengthUnit, &'static str)>,
+    /// Distance unit used, and where it came from.
+    pub distance_unit: Option<(LengthUnit, &'static str)>,
+    /// Plausibility warnings (see [`plausibility`]): the data read, but look wrong.
+    pub warnings: Vec<String>,
 }
 
+/// Largest elevation magnitude accepted, m: no road is 10 km above or below its datum, and a
+/// value past it is a sentinel, a unit mistake or a corrupt cell.
+pub const MAX_ELEVATION_M: f64 = 1e4;
+
+/// Unit suffix of a column name: `_mm`, `[mm]`, `(mm)`, ` mm` (and m, in, ft).
 fn unit_suffix(name: &str) -> Option<LengthUnit> {
     let n = name.to_ascii_lowercase();
     for (suffix, unit) in [
@@ -118,54 +169,77 @@ fn is_distance(name: &str) -> bool {
 
 /// Reads a profile file.
 pub fn read_profile(path: &str, opt: &ReadOptions) -> Result<(Profile, ReadReport), Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::Data(format!("{path}: cannot read: {e}")))?;
+    let bytes = std::fs::read(path).map_err(|e| Error::io(format!("{path}: cannot read"), e))?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let line = e.as_bytes()[..at].iter().filter(|b| **b == b'\n').count() + 1;
+        Error::Data(format!(
+            "{path}: line {line}: not UTF-8 text (byte {at}); save the file as UTF-8 or plain ASCII text"
+        ))
+    })?;
     parse_profile(&text, path, opt)
 }
 
+/// Splits a data or header line into cells: by commas, else semicolons, else white space.
+fn cells(line: &str) -> Vec<&str> {
+    if line.contains(',') {
+        line.split(',').map(str::trim).collect()
+    } else if line.contains(';') {
+        line.split(';').map(str::trim).collect()
+    } else {
+        line.split_whitespace().collect()
+    }
+}
+
 /// Parses profile text (see [`read_profile`]); `origin` names it in messages. Text ERD files
-/// (first line `ERDFILEV2.00`) are recognised and read by [`super::erd`].
+/// (first line `ERDFILEV2.00`) are recognised and read by [`super::erd`]. A UTF-8 byte-order
+/// mark (as spreadsheet programs write) is skipped.
 pub fn parse_profile(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Profile, ReadReport), Error> {
+    opt.check()?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     if super::erd::is_erd(text) {
         return super::erd::parse_erd(text, origin, opt);
     }
     let err = |line: usize, msg: String| Error::Data(format!("{origin}: line {line}: {msg}"));
-    let mut rows: Vec<(usize, Vec<String>)> = Vec::new();
-    for (i, raw) in text.lines().enumerate() {
-        let l = raw.trim();
-        if l.is_empty() || l.starts_with('#') {
-            continue;
-        }
-        let cells: Vec<String> = if l.contains(',') {
-            l.split(',').map(|c| c.trim().to_string()).collect()
-        } else if l.contains(';') {
-            l.split(';').map(|c| c.trim().to_string()).collect()
-        } else {
-            l.split_whitespace().map(str::to_string).collect()
-        };
-        rows.push((i + 1, cells));
-    }
-    if rows.is_empty() {
+    // Data lines, numbered from 1 in the file; comments and blank lines skipped.
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim()))
+        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'))
+        .peekable();
+    let Some(&(first_line, first)) = lines.peek() else {
         return Err(Error::Data(format!("{origin}: no data")));
-    }
-    let header_present = rows[0].1.iter().any(|c| c.parse::<f64>().is_err() && !c.is_empty());
-    let (names, data) = if header_present {
-        (rows[0].1.clone(), &rows[1..])
+    };
+    let first_cells = cells(first);
+    let header_present = first_cells.iter().any(|c| c.parse::<f64>().is_err() && !c.is_empty());
+    let names: Vec<String> = if header_present {
+        lines.next();
+        first_cells.iter().map(|c| c.to_string()).collect()
     } else {
-        let n = rows[0].1.len();
-        let names = match n {
+        match first_cells.len() {
             1 => vec!["elevation".to_string()],
             2 => vec!["distance".to_string(), "elevation".to_string()],
             3 => vec!["distance".to_string(), "left".to_string(), "right".to_string()],
-            _ => {
+            n => {
                 return Err(err(
-                    rows[0].0,
+                    first_line,
                     format!("{n} columns without a header: name them (distance, left, right)"),
                 ));
             }
-        };
-        (names, &rows[..])
+        }
     };
     let dist_col = names.iter().position(|n| is_distance(n));
+    if let (Some(d), Some(dx)) = (dist_col, opt.spacing_m) {
+        return Err(err(
+            first_line,
+            format!(
+                "column {} ('{}') gives the distances; drop --spacing {dx} (it is for files without a distance column)",
+                d + 1,
+                names[d]
+            ),
+        ));
+    }
     let elev_cols: Vec<usize> = (0..names.len()).filter(|j| Some(*j) != dist_col).collect();
     let (left_col, right_col) = match elev_cols.as_slice() {
         [a] => (*a, None),
@@ -177,10 +251,10 @@ pub fn parse_profile(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Pro
                 (*a, Some(*b))
             }
         }
-        [] => return Err(err(rows[0].0, "no elevation column".into())),
+        [] => return Err(err(first_line, "no elevation column".into())),
         _ => {
             return Err(err(
-                rows[0].0,
+                first_line,
                 format!(
                     "{} elevation columns ({}); a profile has one or two",
                     elev_cols.len(),
@@ -189,56 +263,87 @@ pub fn parse_profile(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Pro
             ));
         }
     };
-    let unit = opt
-        .unit
-        .or_else(|| unit_suffix(&names[left_col]))
-        .unwrap_or(LengthUnit::M);
-    let scale = unit.to_m();
-    let mut x = Vec::with_capacity(data.len());
-    let mut tracks: Vec<Vec<Option<f64>>> =
-        vec![Vec::with_capacity(data.len()); if right_col.is_some() { 2 } else { 1 }];
-    for (line, cells) in data {
-        if cells.len() != names.len() {
+    let (unit, unit_from) = match (opt.unit, unit_suffix(&names[left_col])) {
+        (Some(u), _) => (u, "option"),
+        (None, Some(u)) => (u, "header"),
+        (None, None) => (LengthUnit::M, "default"),
+    };
+    let (x_unit, x_unit_from) = match (opt.distance_unit, dist_col.and_then(|d| unit_suffix(&names[d]))) {
+        (Some(u), _) => (u, "option"),
+        (None, Some(u)) => (u, "header"),
+        (None, None) => (LengthUnit::M, "default"),
+    };
+    let (scale, x_scale) = (unit.to_m(), x_unit.to_m());
+    let n_tracks = if right_col.is_some() { 2 } else { 1 };
+    // Cells are parsed as they are read: no line or cell is kept as a string.
+    let mut x: Vec<f64> = Vec::new();
+    let mut x_line: Vec<usize> = Vec::new();
+    let mut tracks: Vec<Vec<Option<f64>>> = vec![Vec::new(); n_tracks];
+    for (line, l) in lines {
+        let row = cells(l);
+        if row.len() != names.len() {
             return Err(err(
-                *line,
-                format!("{} values where the header has {}", cells.len(), names.len()),
+                line,
+                format!("{} values where the header has {}", row.len(), names.len()),
             ));
         }
         if let Some(d) = dist_col {
-            let v: f64 = cells[d].parse().ok().filter(|v: &f64| v.is_finite()).ok_or_else(|| {
-                err(
-                    *line,
-                    format!(
-                        "column {} ('{}'): distance '{}' is not a number",
-                        d + 1,
-                        names[d],
-                        cells[d]
-                    ),
-                )
-            })?;
+            let v = row[d]
+                .parse::<f64>()
+                .ok()
+                .map(|v| v * x_scale)
+                .filter(|v| v.is_finite() && v.abs() < 1e12)
+                .ok_or_else(|| {
+                    err(
+                        line,
+                        format!(
+                            "column {} ('{}'): distance '{}' is not a number",
+                            d + 1,
+                            names[d],
+                            row[d]
+                        ),
+                    )
+                })?;
             if let Some(&prev) = x.last()
                 && v <= prev
             {
                 return Err(err(
-                    *line,
+                    line,
                     format!(
-                        "column {} ('{}'): distance {v} does not increase (previous {prev})",
+                        "column {} ('{}'): distance {} does not increase (previous {})",
                         d + 1,
-                        names[d]
+                        names[d],
+                        row[d],
+                        prev / x_scale
                     ),
                 ));
             }
             x.push(v);
+            x_line.push(line);
         }
         for (t, col) in std::iter::once(left_col).chain(right_col).enumerate() {
-            let cell = &cells[col];
+            let cell = row[col];
             let v = cell
                 .parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite() && Some(*v) != opt.sentinel);
+            if let Some(v) = v
+                && (v * scale).abs() > MAX_ELEVATION_M
+            {
+                return Err(err(
+                    line,
+                    format!(
+                        "column {} ('{}'): elevation {cell} {} is not a road elevation (more than {MAX_ELEVATION_M} m from the datum); \
+                         if it marks an invalid point, give --sentinel {cell} (with --bridge-gaps to interpolate across)",
+                        col + 1,
+                        names[col],
+                        unit.name()
+                    ),
+                ));
+            }
             if v.is_none() && !opt.bridge_gaps {
                 return Err(err(
-                    *line,
+                    line,
                     format!(
                         "column {} ('{}'): '{}' is not a valid elevation (blank, NaN or sentinel); use --bridge-gaps to interpolate across",
                         col + 1,
@@ -254,8 +359,27 @@ pub fn parse_profile(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Pro
     if n < 2 {
         return Err(Error::Data(format!("{origin}: fewer than two points")));
     }
+    if dist_col.is_none() {
+        // A column that increases steadily is a distance column, whatever its name: reading it
+        // as elevations gives a profile that is one long grade (an IRI of zero).
+        for (t, col) in std::iter::once(left_col).chain(right_col).enumerate() {
+            if looks_like_distance(&tracks[t]) {
+                return Err(err(
+                    first_line,
+                    format!(
+                        "column {} ('{}') increases steadily like a distance, not an elevation; name it \
+                         distance (or distance_m, distance_ft, station, …) in the header",
+                        col + 1,
+                        names[col]
+                    ),
+                ));
+            }
+        }
+    }
     let mut report = ReadReport {
         original_points: n,
+        elevation_unit: Some((unit, unit_from)),
+        distance_unit: dist_col.map(|_| (x_unit, x_unit_from)),
         ..ReadReport::default()
     };
     let mut filled: Vec<Vec<f64>> = Vec::new();
@@ -265,6 +389,7 @@ pub fn parse_profile(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Pro
         report.bridged_points += bridged;
         filled.push(v);
     }
+    drop(tracks);
     let (start, spacing, filled) = if dist_col.is_some() {
         let mean = (x[n - 1] - x[0]) / (n - 1) as f64;
         let irregular = x
@@ -275,6 +400,10 @@ pub fn parse_profile(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Pro
         if irregular > 0.01 {
             match opt.resample_m {
                 Some(dx) => {
+                    crate::limits::profile_points(
+                        (x[n - 1] - x[0]) / dx + 1.0,
+                        &format!("{origin}: --resample {dx} m over {:.3} m", x[n - 1] - x[0]),
+                    )?;
                     report.resampled = true;
                     (x[0], dx, filled.iter().map(|z| resample_linear(&x, z, dx)).collect())
                 }
@@ -285,7 +414,7 @@ pub fn parse_profile(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Pro
                         .unwrap_or(0);
                     return Err(Error::Data(format!(
                         "{origin}: line {}: spacing is irregular ({:.4} m here, mean {mean:.4} m); resample with --resample SPACING_M",
-                        data[k + 1].0,
+                        x_line[k + 1],
                         x[k + 1] - x[k]
                     )));
                 }
@@ -302,10 +431,68 @@ pub fn parse_profile(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Pro
     let mut it = filled.into_iter();
     let left = it.next().unwrap_or_default();
     let profile = match it.next() {
-        Some(right) => Profile::pair(start, spacing, left, right)?,
-        None => Profile::single(start, spacing, left)?,
-    };
+        Some(right) => Profile::pair(start, spacing, left, right),
+        None => Profile::single(start, spacing, left),
+    }
+    .map_err(|e| Error::Data(format!("{origin}: {e}")))?;
+    report.warnings = plausibility(&profile, unit, unit_from);
     Ok((profile, report))
+}
+
+/// True when a column of at least 10 values increases at every step by nearly the same amount:
+/// a distance column, not a wheel path.
+fn looks_like_distance(values: &[Option<f64>]) -> bool {
+    let v: Vec<f64> = values.iter().flatten().copied().collect();
+    if v.len() < 10 {
+        return false;
+    }
+    let steps: Vec<f64> = v.windows(2).map(|w| w[1] - w[0]).collect();
+    let mean = (v[v.len() - 1] - v[0]) / steps.len() as f64;
+    mean > 0.0 && steps.iter().all(|d| *d > 0.0 && (d - mean).abs() <= 0.05 * mean)
+}
+
+/// Largest plausible r.m.s. slope of a road profile after removing its mean grade (a class H road
+/// of ISO 8608 over the standard's band has about 0.2).
+pub const MAX_PLAUSIBLE_RMS_SLOPE: f64 = 1.0;
+
+/// Checks that a profile read in `unit` looks like a road: the r.m.s. of its point-to-point slope
+/// (grade removed) is below [`MAX_PLAUSIBLE_RMS_SLOPE`], and its elevation range is less than a
+/// third of its length. Each failure is a warning naming the likely unit.
+pub fn plausibility(p: &Profile, unit: LengthUnit, unit_from: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for (name, t) in p.tracks() {
+        let n = t.len();
+        let grade = (t[n - 1] - t[0]) / (n - 1) as f64;
+        let ms = t
+            .windows(2)
+            .map(|w| ((w[1] - w[0] - grade) / p.spacing_m).powi(2))
+            .sum::<f64>()
+            / (n - 1) as f64;
+        let rms_slope = ms.sqrt();
+        let (lo, hi) = t
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+        let range = hi - lo;
+        if rms_slope > MAX_PLAUSIBLE_RMS_SLOPE || range > p.length_m() / 3.0 {
+            // The factor by which the elevations look too large, against a typical r.m.s. slope
+            // of 0.02, names the unit the file is probably in.
+            let factor = rms_slope / 0.02;
+            let distance = |u: &(f64, &str)| (u.0.ln() - factor.ln()).abs();
+            let likely = [(1000.0_f64, "mm"), (39.37, "in"), (3.281, "ft")]
+                .into_iter()
+                .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+                .map_or("mm", |u| u.1);
+            out.push(format!(
+                "{name} wheel path does not look like a road in {} ({} unit): r.m.s. slope {rms_slope:.3} \
+                 (a road has < {MAX_PLAUSIBLE_RMS_SLOPE}), elevation range {range:.3} m over {:.1} m; \
+                 if the elevations are in {likely}, give --units {likely}",
+                unit.name(),
+                unit_from,
+                p.length_m()
+            ));
+        }
+    }
+    out
 }
 
 /// Linear interpolation across missing points (ends held at the nearest valid value); returns
@@ -333,9 +520,12 @@ pub fn to_csv(p: &Profile) -> String {
         "distance_m,elevation_m\n"
     });
     for i in 0..p.len() {
-        s += &format!("{:.6},{:.9}", p.distance_m(i), p.left_m[i]);
+        // The shortest text that reads back to the same number (`Debug` for `f64`, which uses an
+        // exponent for tiny magnitudes where `Display` writes every zero); distances to the
+        // nanometre, below which `start + i·spacing` carries only rounding noise.
+        s += &format!("{:?},{:?}", (p.distance_m(i) * 1e9).round() / 1e9, p.left_m[i]);
         if let Some(r) = &p.right_m {
-            s += &format!(",{:.9}", r[i]);
+            s += &format!(",{:?}", r[i]);
         }
         s.push('\n');
     }

@@ -68,6 +68,16 @@ impl RoadSpec {
         })
     }
 
+    /// The class letter of a class name: exactly one of `A` … `H` (either case), `None` for
+    /// anything else (`Cxyz`, `CD`, `I`).
+    pub fn class_of(name: &str) -> Option<char> {
+        let mut chars = name.trim().chars();
+        match (chars.next(), chars.next()) {
+            (Some(c), None) if class_gd_n0_m3(c.to_ascii_uppercase()).is_some() => Some(c.to_ascii_uppercase()),
+            _ => None,
+        }
+    }
+
     /// Gd(n) of the spec, m³.
     pub fn gd(&self, n: f64) -> f64 {
         self.gd_n0_m3 * (n / N0).powf(-self.waviness)
@@ -131,7 +141,14 @@ pub fn generate(spec: &RoadSpec) -> Result<(Profile, SynthReport), Error> {
     }
     let nyquist = 0.5 / spec.spacing_m;
     let hi = hi0.min(nyquist);
-    let n = (spec.length_m / spec.spacing_m).round() as usize + 1;
+    // The FFT works on the next power of two: bound that, before anything is allocated.
+    let n = crate::limits::profile_points(
+        2.0 * (spec.length_m / spec.spacing_m).round() + 2.0,
+        &format!(
+            "road of {} m at {} m spacing (with its FFT workspace)",
+            spec.length_m, spec.spacing_m
+        ),
+    )? / 2;
     let len = n.next_power_of_two().max(2);
     let dn = 1.0 / (len as f64 * spec.spacing_m);
     let ks: Vec<usize> = (1..len / 2)

@@ -69,6 +69,24 @@ impl QuarterCarFilter {
     }
 }
 
+/// Largest IRI a road plausibly has, m/km: the IRI scale of Sayers, Gillespie & Paterson (World
+/// Bank Technical Paper 46, 1986) ends at about 20–25 m/km for rough unpaved roads with erosion
+/// gullies; twice that is allowed. Above it, the elevations are most likely in another unit than
+/// the one read.
+pub const MAX_PLAUSIBLE_IRI_M_PER_KM: f64 = 50.0;
+
+/// A warning when an IRI is implausibly high for a road ([`MAX_PLAUSIBLE_IRI_M_PER_KM`]), naming
+/// the unit the elevations are probably in.
+pub fn plausibility_warning(iri_m_per_km: f64) -> Option<String> {
+    (iri_m_per_km > MAX_PLAUSIBLE_IRI_M_PER_KM).then(|| {
+        let likely = if iri_m_per_km > 1000.0 { "mm" } else { "in or mm" };
+        format!(
+            "IRI {iri_m_per_km:.1} m/km is more than any road has (rough unpaved roads reach about 20): are the \
+             elevations in {likely}? Give --units"
+        )
+    })
+}
+
 /// One segment's index value.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SegmentIndex {
@@ -168,6 +186,11 @@ fn segment_values(
             "profile of {length:.2} m is too short for an index (needs ≥ 11 m for the filter's initialisation)"
         )));
     }
+    if segment_m < dx_m {
+        return Err(Error::InvalidRequest(format!(
+            "segment length {segment_m} m is shorter than the profile spacing {dx_m} m: a segment holds at least one interval"
+        )));
+    }
     let per = ((segment_m / dx_m).round() as usize).max(1);
     let mut rs = RectifiedSlopes::new(filter, y, dx_m);
     let total = rs.count_total();
@@ -181,6 +204,12 @@ fn segment_values(
             rs.by_ref().take(len).sum()
         };
         let mean = acc / len as f64;
+        if !mean.is_finite() {
+            return Err(Error::Numerical(format!(
+                "the index of the segment from {:.3} m is not finite: the elevations overflow the filter",
+                start_m + done as f64 * dx_m
+            )));
+        }
         out.push(SegmentIndex {
             start_m: start_m + done as f64 * dx_m,
             end_m: start_m + ((done + len) as f64 * dx_m).min(length),

@@ -5,7 +5,8 @@
 //! Resumable: each job (one profile with one vehicle, all its speeds and contact models) writes its
 //! rows to `runs/NNNNNN.json` atomically when it finishes; a rerun skips the jobs whose file is
 //! there and carries the same key, so a crash or an interrupt loses nothing finished. A failing
-//! profile is recorded in `failures.csv` and skipped. The tables are assembled from the job files
+//! job is recorded in `failures.csv`, left out of the tables and run again by the next run.
+//! Every manifest value is checked before the first job starts. The tables are assembled from the job files
 //! in job order and written atomically at the end, so a rerun gives the same tables as an
 //! uninterrupted run.
 
@@ -140,19 +141,25 @@ pub struct Job {
 
 impl Job {
     /// What a finished job's result depends on: the road and model *contents* (so an edited
-    /// file is run again), the speeds, contact models, segment length, step and set.
+    /// file is run again) and every setting of the manifest that is not a list of roads or
+    /// vehicles — speeds, contact models and their parameters, segment length, step, set,
+    /// reading options, and any setting added later, since the settings enter as the manifest's
+    /// own `Debug` text — and the ridelab version.
     fn key(&self, m: &Manifest) -> String {
+        let settings = Manifest {
+            vehicles: Vec::new(),
+            profiles: Vec::new(),
+            profile_dirs: Vec::new(),
+            synthetic: Vec::new(),
+            pairs: Vec::new(),
+            ..m.clone()
+        };
         format!(
-            "{} [{}] | {} [{}] | {:?} | {:?} | {:?} | {} | {} | ridelab {}",
+            "{} [{}] | {} [{}] | {settings:?} | ridelab {}",
             self.road.name(),
             fingerprint_road(&self.road),
             self.vehicle,
             fingerprint_vehicle(&self.vehicle),
-            m.speeds_kmh,
-            m.contacts,
-            m.segment_m,
-            m.dt_ms,
-            m.set,
             env!("CARGO_PKG_VERSION")
         )
     }
@@ -266,6 +273,8 @@ impl Manifest {
         Ok((m, base))
     }
 
+    /// Checks every value before any job runs, so a value that would fail every job is refused
+    /// once, naming the key.
     fn check(&self, path: &Path) -> Result<(), Error> {
         let bad = |m: String| Error::Data(format!("{}: {m}", path.display()));
         if self.vehicles.is_empty() {
@@ -279,6 +288,61 @@ impl Manifest {
         }
         if self.contacts.is_empty() {
             return Err(bad("contacts: give at least one".into()));
+        }
+        if !(self.dt_ms.is_finite() && self.dt_ms > 0.0) {
+            return Err(bad(format!("dt_ms = {}: the time step must be > 0", self.dt_ms)));
+        }
+        for (key, value) in [("segment_m", self.segment_m), ("resample_m", self.resample_m)] {
+            if let Some(v) = value
+                && !(v.is_finite() && v > 0.0)
+            {
+                return Err(bad(format!("{key} = {v}: must be a length > 0")));
+            }
+        }
+        if self.set != "auto" {
+            for v in &self.vehicles {
+                if let Ok(doc) = load(v)
+                    && doc.select_set(&SetChoice::Named(self.set.clone())).is_err()
+                {
+                    return Err(bad(format!(
+                        "set = '{}': vehicle '{v}' has no such parameter set",
+                        self.set
+                    )));
+                }
+            }
+        }
+        for (i, s) in self.synthetic.iter().enumerate() {
+            let at = |m: String| bad(format!("[[synthetic]] {}: {m}", i + 1));
+            if s.count == 0 {
+                return Err(at("count = 0: give at least one road".into()));
+            }
+            if let Some(c) = &s.class
+                && RoadSpec::class_of(c).is_none()
+            {
+                return Err(at(format!("class = '{c}': give one of A … H")));
+            }
+            if !(s.length_m.is_finite() && s.length_m > 0.0) || !(s.spacing_m.is_finite() && s.spacing_m > 0.0) {
+                return Err(at(format!(
+                    "length_m = {}, spacing_m = {}: both must be > 0",
+                    s.length_m, s.spacing_m
+                )));
+            }
+            crate::limits::profile_points(
+                s.length_m / s.spacing_m + 1.0,
+                &format!("{}: [[synthetic]] {}", path.display(), i + 1),
+            )?;
+            if !matches!(s.tracks, 1 | 2) {
+                return Err(at(format!("tracks = {}: give 1 or 2", s.tracks)));
+            }
+        }
+        let roads = self.synthetic.iter().map(|s| s.count as f64).sum::<f64>()
+            + (self.profiles.len() + self.pairs.len()) as f64;
+        crate::limits::batch_jobs(roads * self.vehicles.len() as f64, &path.display().to_string())?;
+        if roads == 0.0 && self.profile_dirs.is_empty() {
+            return Err(bad(
+                "no roads: give profiles, profile_dirs or [[synthetic]] sets (or profile rows in a CSV manifest)"
+                    .into(),
+            ));
         }
         Ok(())
     }
@@ -311,7 +375,9 @@ impl Manifest {
         for (si, s) in self.synthetic.iter().enumerate() {
             let mut spec = match (&s.class, s.gd_n0_m3) {
                 (Some(c), None) => {
-                    let ch = c.chars().next().unwrap_or('?');
+                    let ch = RoadSpec::class_of(c).ok_or_else(|| {
+                        Error::InvalidRequest(format!("synthetic set {}: class '{c}': give one of A … H", si + 1))
+                    })?;
                     RoadSpec::class(ch, s.length_m, s.spacing_m, s.tracks, s.seed)?
                 }
                 (None, Some(gd)) => {
@@ -376,6 +442,8 @@ pub struct BatchSummary {
     pub failed: Vec<(String, String)>,
     /// Rides in the tables.
     pub runs: usize,
+    /// The tables written, in order (a table with no rows is not written).
+    pub written: Vec<PathBuf>,
 }
 
 /// A finished job as stored in `runs/`.
@@ -424,10 +492,8 @@ fn run_job(job: &Job, key: &str, m: &Manifest) -> Result<JobFile, Error> {
                 ("contact".into(), json!(m.contacts[ci])),
                 ("length_m".into(), json!(profile.length_m())),
                 ("iri_left_m_per_km".into(), json!(overall.iri_left_m_per_km)),
-                (
-                    "iri_right_m_per_km".into(),
-                    json!(overall.iri_right_m_per_km.unwrap_or(f64::NAN)),
-                ),
+                // A one-track road has no right wheel path: a missing cell, not NaN.
+                ("iri_right_m_per_km".into(), json!(overall.iri_right_m_per_km)),
                 ("mri_m_per_km".into(), json!(overall.mri_m_per_km)),
                 ("gd_n0_m3".into(), json!(gd)),
                 ("waviness".into(), json!(w)),
@@ -472,10 +538,17 @@ fn run_job(job: &Job, key: &str, m: &Manifest) -> Result<JobFile, Error> {
     })
 }
 
+/// A job file written for `key`, failed or not.
 fn read_job(path: &Path, key: &str) -> Option<JobFile> {
     let text = std::fs::read_to_string(path).ok()?;
     let f: JobFile = serde_json::from_str(&text).ok()?;
     (f.key == key).then_some(f)
+}
+
+/// A job that finished before with `key` and need not run again. A failed job is run again: its
+/// failure may have been the environment's (a missing file since restored, a full disk).
+fn finished_job(path: &Path, key: &str) -> bool {
+    read_job(path, key).is_some_and(|f| f.error.is_none())
 }
 
 /// Builds a table from rows of (column, value) pairs: the union of the columns in order of first
@@ -582,14 +655,23 @@ pub fn run_batch(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<BatchSummary, Error> {
     let jobs = manifest.jobs(base)?;
+    if jobs.is_empty() {
+        return Err(Error::InvalidRequest(format!(
+            "no jobs: the manifest's roads ({}) hold no profile",
+            manifest.profile_dirs.join(", ")
+        )));
+    }
+    crate::limits::batch_jobs(jobs.len() as f64, "batch")?;
     let runs_dir = out_dir.join("runs");
-    std::fs::create_dir_all(&runs_dir)
-        .map_err(|e| Error::InvalidRequest(format!("{}: cannot create: {e}", runs_dir.display())))?;
+    std::fs::create_dir_all(&runs_dir).map_err(|e| Error::io(format!("{}: cannot create", runs_dir.display()), e))?;
+    // Temporaries of an earlier run that was killed mid-write.
+    crate::report::output::clean_stale_temporaries(&runs_dir);
+    crate::report::output::clean_stale_temporaries(out_dir);
     let path_of = |i: usize| runs_dir.join(format!("{i:06}.json"));
     // Keys hash the inputs' contents: compute each once.
     let keys: Vec<String> = jobs.par_iter().map(|j| j.key(manifest)).collect();
     let todo: Vec<usize> = (0..jobs.len())
-        .filter(|&i| read_job(&path_of(i), &keys[i]).is_none())
+        .filter(|&i| !finished_job(&path_of(i), &keys[i]))
         .collect();
     let skipped = jobs.len() - todo.len();
     let done = std::sync::atomic::AtomicUsize::new(skipped);
@@ -602,8 +684,8 @@ pub fn run_batch(
             segments: Vec::new(),
             error: Some(e.to_string()),
         });
-        let text = serde_json::to_string(&file).map_err(|e| Error::Numerical(format!("batch: {e}")))?;
-        crate::report::write_atomic(&path_of(i), text.as_bytes())?;
+        let text = serde_json::to_string(&file).map_err(|e| Error::Numerical(format!("batch job {i}: {e}")))?;
+        crate::report::write_output(&path_of(i), text.as_bytes())?;
         let n = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
         progress(n, jobs.len());
         Ok(())
@@ -622,6 +704,7 @@ pub fn run_batch(
         segments.extend(f.segments);
     }
     let n_runs = runs.len();
+    let mut tables = Vec::new();
     for (name, rows) in [
         ("runs", &runs),
         ("segments", &segments),
@@ -631,19 +714,25 @@ pub fn run_batch(
             continue;
         }
         let t = rows_table(rows);
-        t.write(&out_dir.join(format!("{name}.csv")), TableFormat::Csv)?;
-        t.write(&out_dir.join(format!("{name}.parquet")), TableFormat::Parquet)?;
+        for format in [TableFormat::Csv, TableFormat::Parquet] {
+            let path = out_dir.join(format!("{name}.{}", format.extension()));
+            t.write(&path, format)?;
+            tables.push(path);
+        }
     }
     let mut fails = String::from("job,error\n");
     for (j, e) in &failed {
         fails += &format!("\"{}\",\"{}\"\n", j.replace('"', "'"), e.replace('"', "'"));
     }
-    crate::report::write_atomic(&out_dir.join("failures.csv"), fails.as_bytes())?;
+    let failures = out_dir.join("failures.csv");
+    crate::report::write_output(&failures, fails.as_bytes())?;
+    tables.push(failures);
     Ok(BatchSummary {
         jobs: jobs.len(),
         ran: todo.len(),
         skipped,
         failed,
         runs: n_runs,
+        written: tables,
     })
 }

@@ -118,6 +118,27 @@ impl Vehicle {
                 f0.column_mut(w).axpy(-e.stiffness_n_m, d, 1.0);
                 f1.column_mut(w).axpy(-e.damping_n_s_m, d, 1.0);
             }
+            // Each value is finite, but a product or a sum of them need not be (1e308 N/m at a
+            // lever arm of 10 m): refuse here, naming the element, before an eigensolver meets it.
+            let finite = d
+                .iter()
+                .chain(stiffness.iter())
+                .chain(damping.iter())
+                .chain(f0.iter())
+                .chain(f1.iter())
+                .all(|v| v.is_finite());
+            if !finite {
+                return Err(self.invalid(
+                    format!("element '{}'", e.name),
+                    format!(
+                        "stiffness_n_m = {:?} and damping_n_s_m = {:?} with lever arms up to {:?} m overflow the \
+                         stiffness and damping matrices (not finite): the values are not physical",
+                        e.stiffness_n_m,
+                        e.damping_n_s_m,
+                        d.amax()
+                    ),
+                ));
+            }
         }
         let gravity_load = DVector::from_iterator(
             n,
@@ -126,6 +147,16 @@ impl Vehicle {
                 _ => 0.0,
             }),
         );
+        if let Some(i) = gravity_load.iter().position(|g| !g.is_finite()) {
+            let b = &self.bodies[self.dofs[i].body];
+            return Err(self.invalid(
+                format!("body '{}'", b.name),
+                format!(
+                    "mass_kg = {:?} times gravity_m_s2 = {:?} is not finite: the values are not physical",
+                    b.mass_kg, self.gravity_m_s2
+                ),
+            ));
+        }
         self.check_restoring(&stiffness, &mass)?;
         let chol = stiffness.clone().cholesky().ok_or_else(|| self.singular(0))?;
         let static_displacement = chol.solve(&gravity_load);
@@ -135,8 +166,44 @@ impl Vehicle {
             .zip(&geometry)
             .map(|(e, d)| e.stiffness_n_m * d.dot(&static_displacement))
             .collect();
+        if let Some(i) = static_displacement.iter().position(|x| !x.is_finite()) {
+            return Err(self.invalid(
+                format!("degree of freedom '{}'", self.dofs[i].name),
+                format!(
+                    "its static displacement under gravity is {:?} (not finite): the stiffness matrix is too \
+                     ill-conditioned for the masses and gravity given",
+                    static_displacement[i]
+                ),
+            ));
+        }
+        if let Some(i) = static_element_force_n.iter().position(|f| !f.is_finite()) {
+            return Err(self.invalid(
+                format!("element '{}'", self.elements[i].name),
+                format!(
+                    "its static force is {:?} N (not finite): stiffness_n_m = {:?} is not physical",
+                    static_element_force_n[i], self.elements[i].stiffness_n_m
+                ),
+            ));
+        }
         let static_tyre_force_n = self.wheels.iter().map(|w| static_element_force_n[w.tyre]).collect();
         let outputs = self.output_map(&geometry);
+        let rows = |m: &DMatrix<f64>, i: usize| m.row(i).iter().all(|v| v.is_finite());
+        if let Some(i) = (0..outputs.names.len()).find(|&i| {
+            ![
+                &outputs.on_position,
+                &outputs.on_velocity,
+                &outputs.on_acceleration,
+                &outputs.on_road_elevation,
+                &outputs.on_road_velocity,
+            ]
+            .iter()
+            .all(|m| rows(m, i))
+        }) {
+            return Err(self.invalid(
+                format!("output '{}'", outputs.names[i]),
+                "its coefficients are not finite: the positions or values it depends on overflow",
+            ));
+        }
         Ok(Assembly {
             dof_names: self.dofs.iter().map(|d| d.name.clone()).collect(),
             mass,
@@ -152,11 +219,30 @@ impl Vehicle {
         })
     }
 
+    fn invalid(&self, item: String, reason: impl Into<String>) -> ModelError {
+        ModelError::Invalid {
+            origin: self.origin.clone(),
+            item,
+            reason: reason.into(),
+        }
+    }
+
     /// Checks that `K` is positive definite relative to `M`; names the DOF of a null direction.
     fn check_restoring(&self, k: &DMatrix<f64>, m: &DVector<f64>) -> Result<(), ModelError> {
         let n = m.len();
         let scale = DVector::from_iterator(n, m.iter().map(|x| 1.0 / x.sqrt()));
         let kt = DMatrix::from_fn(n, n, |i, j| k[(i, j)] * scale[i] * scale[j]);
+        // The eigensolver does not end on a matrix with an infinity or a NaN.
+        if let Some(i) = (0..n).find(|&i| !kt.row(i).iter().all(|v| v.is_finite())) {
+            return Err(self.invalid(
+                format!("degree of freedom '{}'", self.dofs[i].name),
+                format!(
+                    "stiffness {:?} over mass or inertia {:?} overflows (not finite): the values are not physical",
+                    k[(i, i)],
+                    m[i]
+                ),
+            ));
+        }
         let eig = kt.symmetric_eigen();
         let max = eig.eigenvalues.iter().cloned().fold(0.0_f64, f64::max);
         let (imin, min) = eig
@@ -165,7 +251,12 @@ impl Vehicle {
             .cloned()
             .enumerate()
             .fold((0, f64::INFINITY), |acc, (i, x)| if x < acc.1 { (i, x) } else { acc });
-        if max <= 0.0 || min <= 1e-10 * max {
+        // Singular: the smallest eigenvalue is at the rounding level of the largest (a free
+        // body). A stiff tyre under a soft suspension (1e15 N/m against 1e4 N/m) makes `K` ill
+        // conditioned, not singular: its smallest eigenvalue is still known to several digits,
+        // and the model is accepted (a mode too fast for the time step is refused by the ride).
+        let rounding = 100.0 * n as f64 * f64::EPSILON * max;
+        if max <= 0.0 || min <= rounding {
             let v = eig.eigenvectors.column(imin);
             let dof = v.iamax();
             return Err(self.singular(dof));

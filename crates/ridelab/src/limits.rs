@@ -1,0 +1,80 @@
+//! Bounds on work and memory, checked *before* allocating, so an input that asks for too much
+//! (a profile resampled at 1 nm, an ERD file announcing 10¹⁸ points, a ride at 0.001 km/h) gets
+//! a clear refusal that says how much it asked for and how to allow it, instead of an abort.
+//!
+//! Each bound has a default that fits the 2-core, 24 GiB machines the project is tested on and
+//! can be raised with an environment variable:
+//!
+//! | bound | default | variable |
+//! |---|---|---|
+//! | points per wheel path of a profile | 50 000 000 (400 MB of `f64`) | `RIDELAB_MAX_POINTS` |
+//! | memory a ride may hold (its recorded series) | 8 GB | `RIDELAB_MAX_MEMORY_GB` |
+//! | jobs of a batch | 10 000 000 | `RIDELAB_MAX_JOBS` |
+
+use crate::error::Error;
+
+/// Default bound on the points of one wheel path.
+pub const DEFAULT_MAX_POINTS: f64 = 5e7;
+/// Default bound on the memory of one ride, bytes.
+pub const DEFAULT_MAX_MEMORY_BYTES: f64 = 8e9;
+/// Default bound on the jobs of one batch.
+pub const DEFAULT_MAX_JOBS: f64 = 1e7;
+
+fn from_env(var: &str, default: f64) -> f64 {
+    std::env::var(var)
+        .ok()
+        .and_then(|v| v.trim().parse::<f64>().ok())
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .unwrap_or(default)
+}
+
+/// Checks that `points` (possibly fractional or huge: computed as a length over a spacing, or read
+/// from a file header) is within the bound on profile points; returns it as a count. `what`
+/// names the request in the message, e.g. "--resample 1e-9 over 1000 m".
+pub fn profile_points(points: f64, what: &str) -> Result<usize, Error> {
+    let max = from_env("RIDELAB_MAX_POINTS", DEFAULT_MAX_POINTS);
+    if !points.is_finite() || points > max {
+        return Err(Error::InvalidRequest(format!(
+            "{what}: {} points per wheel path, more than the limit of {max:.0} ({:.1} GB per wheel path); \
+             use a coarser spacing or a shorter road, or raise the limit with RIDELAB_MAX_POINTS",
+            shown(points),
+            points * 8e-9
+        )));
+    }
+    Ok(points.max(0.0).ceil() as usize)
+}
+
+/// Checks the memory a ride estimates it will hold, bytes.
+pub fn ride_memory(bytes: f64, what: &str) -> Result<(), Error> {
+    let max = from_env("RIDELAB_MAX_MEMORY_GB", DEFAULT_MAX_MEMORY_BYTES * 1e-9) * 1e9;
+    if !bytes.is_finite() || bytes > max {
+        return Err(Error::InvalidRequest(format!(
+            "{what}: needs about {:.1} GB, more than the limit of {:.1} GB; use a higher speed, a shorter road \
+             or a longer --dt-ms, record fewer outputs (no --out/--report), or raise the limit with \
+             RIDELAB_MAX_MEMORY_GB",
+            bytes * 1e-9,
+            max * 1e-9
+        )));
+    }
+    Ok(())
+}
+
+/// Checks the number of jobs of a batch.
+pub fn batch_jobs(jobs: f64, what: &str) -> Result<usize, Error> {
+    let max = from_env("RIDELAB_MAX_JOBS", DEFAULT_MAX_JOBS);
+    if !jobs.is_finite() || jobs > max {
+        return Err(Error::InvalidRequest(format!(
+            "{what}: {} jobs, more than the limit of {max:.0}; split the batch or raise the limit with RIDELAB_MAX_JOBS",
+            shown(jobs)
+        )));
+    }
+    Ok(jobs.max(0.0) as usize)
+}
+
+fn shown(x: f64) -> String {
+    if x.is_finite() && x < 1e12 {
+        format!("{x:.0}")
+    } else {
+        format!("{x:e}")
+    }
+}
