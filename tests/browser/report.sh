@@ -5,15 +5,54 @@
 #
 #   tests/browser/report.sh RIDELAB_BINARY OUT_DIR
 #
-# Installs Debian's chromium when it is missing (needs root and the Debian package registry).
+# When chromium is missing, installs Debian's `chromium` package and the packages it depends on
+# (no recommended packages, nothing unrelated upgraded) with apt-get, which needs root and the Debian
+# package registry; it says so on stderr first. Set RIDELAB_SKIP_BROWSER=1 to skip instead.
 set -euo pipefail
 bin=${1:?usage: report.sh RIDELAB_BINARY OUT_DIR}
 out=${2:?usage: report.sh RIDELAB_BINARY OUT_DIR}
+if [ -n "${RIDELAB_SKIP_BROWSER:-}" ]; then
+    echo "report.sh: SKIPPED: RIDELAB_SKIP_BROWSER is set; the HTML report was not checked in a browser" >&2
+    exit 0
+fi
 mkdir -p "$out"
 if ! command -v chromium >/dev/null 2>&1; then
-    echo "report.sh: installing Debian's chromium" >&2
-    (apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium) >"$out/apt.log" 2>&1 || {
-        echo "report.sh: could not install chromium (see $out/apt.log)" >&2
+    install=(apt-get install -y -q --no-install-recommends chromium)
+    if [ "$(id -u)" -ne 0 ] || ! command -v apt-get >/dev/null 2>&1; then
+        {
+            echo "report.sh: chromium is not installed, and this script installs it only as root on Debian"
+            echo "  (with: apt-get update && ${install[*]})."
+            echo "  Install chromium yourself, run the tests as root, or set RIDELAB_SKIP_BROWSER=1 to skip"
+            echo "  the browser test."
+        } >&2
+        exit 1
+    fi
+    {
+        echo "report.sh: chromium is not installed. Installing Debian's chromium package and its"
+        echo "  dependencies as root: apt-get update (refreshes the package lists), then"
+        echo "  ${install[*]}"
+        echo "  (no recommended packages; no unrelated package is upgraded). Log: $out/apt.log."
+        echo "  To skip the browser test instead, set RIDELAB_SKIP_BROWSER=1."
+    } >&2
+    apt-get update -q >"$out/apt.log" 2>&1 || {
+        echo "report.sh: apt-get update failed (see $out/apt.log); set RIDELAB_SKIP_BROWSER=1 to skip" >&2
+        exit 1
+    }
+    # Say exactly which packages will be installed or upgraded: apt-get's own plan, simulated.
+    if ! sim=$(apt-get install -s --no-install-recommends chromium 2>>"$out/apt.log"); then
+        echo "report.sh: apt-get cannot install chromium (see $out/apt.log); set RIDELAB_SKIP_BROWSER=1 to skip" >&2
+        exit 1
+    fi
+    new=$(sed -n 's/^Inst \([^ ]*\) (.*/\1/p' <<<"$sim" | tr '\n' ' ')
+    upgraded=$(sed -n 's/^Inst \([^ ]*\) \[.*/\1/p' <<<"$sim" | tr '\n' ' ')
+    echo "report.sh: new packages: ${new:-none}" >&2
+    echo "report.sh: upgraded because chromium needs newer versions: ${upgraded:-none}" >&2
+    DEBIAN_FRONTEND=noninteractive "${install[@]}" >>"$out/apt.log" 2>&1 || {
+        echo "report.sh: could not install chromium (see $out/apt.log); set RIDELAB_SKIP_BROWSER=1 to skip" >&2
+        exit 1
+    }
+    command -v chromium >/dev/null 2>&1 || {
+        echo "report.sh: apt-get installed chromium but it is not on the PATH (see $out/apt.log)" >&2
         exit 1
     }
 fi

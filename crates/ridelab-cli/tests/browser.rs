@@ -1,7 +1,9 @@
 //! The HTML report in headless Chromium (`tests/browser/report.sh`): loads without script errors,
 //! every figure renders, nothing is fetched from the network; the screenshot is kept in
-//! `target/tmp/browser-report/report.png`. The script installs Debian's chromium when missing.
-//! Set `RIDELAB_SKIP_BROWSER=1` to skip on a machine without Chromium or root (the test says so).
+//! `target/tmp/browser-report/report.png`. When chromium is missing, the script says so on stderr
+//! and installs Debian's `chromium` package and its dependencies (no recommended packages) with
+//! apt-get if it runs as root, and fails with a message otherwise. Set `RIDELAB_SKIP_BROWSER=1` to
+//! skip on a machine without Chromium or root (the test says so).
 
 use std::process::Command;
 
