@@ -20,6 +20,19 @@ fn json(args: &[&str]) -> Value {
     serde_json::from_slice(&out.stdout).expect("stdout is one JSON document")
 }
 
+/// A batch whose jobs partly failed: exit code 3, the summary on stdout.
+fn batch_with_failures(args: &[&str]) -> Value {
+    let out = ridelab(args);
+    assert_eq!(
+        out.status.code(),
+        Some(3),
+        "ridelab {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("jobs failed"));
+    serde_json::from_slice(&out.stdout).expect("stdout is one JSON document")
+}
+
 fn fails_with(args: &[&str], code: i32, parts: &[&str]) {
     let out = ridelab(args);
     assert_eq!(
@@ -644,12 +657,12 @@ fn ride_over_a_road_refuses_impossible_requests() {
             "--segment=0",
         ],
         2,
-        &["segment length"],
+        &["--segment 0 m must be > 0"],
     );
     fails_with(
         &["ride", "golden-car", "--road", "class:Q", "--speed", "60"],
         2,
-        &["road class 'Q'"],
+        &["class 'Q': give one of A … H"],
     );
     fails_with(
         &["ride", "golden-car", "--road", "class:B,colour=red", "--speed", "60"],
@@ -706,7 +719,7 @@ fn ride_out_writes_time_histories_and_psds_per_speed() {
         let mut lines = time.lines();
         assert_eq!(
             lines.next().unwrap(),
-            "t_s,body_acceleration,wheel_acceleration,suspension_deflection,tyre_force"
+            "t_s,body_acceleration_m_s2,wheel_acceleration_m_s2,suspension_deflection_m,tyre_force_n"
         );
         let steps = (run["duration_s"].as_f64().unwrap() / 1e-3).ceil() as usize + 1;
         assert_eq!(lines.count(), steps);
@@ -1052,7 +1065,7 @@ fn batch_resumes_after_a_kill_and_equals_an_uninterrupted_run() {
     let manifest = batch_manifest(&dir);
     // Uninterrupted.
     let whole = dir.join("whole");
-    let v = json(&[
+    let v = batch_with_failures(&[
         "batch",
         manifest.to_str().unwrap(),
         "--out",
@@ -1094,10 +1107,12 @@ fn batch_resumes_after_a_kill_and_equals_an_uninterrupted_run() {
     child.kill().unwrap();
     child.wait().unwrap();
     let finished = count();
+    // Job 0 (missing.csv) failed; a rerun retries it rather than skipping it.
+    let failed_before = usize::from(runs_dir.join("000000.json").exists());
     assert!((20..151).contains(&finished), "killed after {finished} of 151 jobs");
     assert!(!part.join("runs.csv").exists(), "no table before the batch is complete");
     // Resume: the finished jobs are skipped, the tables equal the uninterrupted run's.
-    let r = json(&[
+    let r = batch_with_failures(&[
         "batch",
         manifest.to_str().unwrap(),
         "--out",
@@ -1105,7 +1120,11 @@ fn batch_resumes_after_a_kill_and_equals_an_uninterrupted_run() {
         "--format",
         "json",
     ]);
-    assert_eq!(r["skipped_finished"].as_u64().unwrap() as usize, finished, "{r}");
+    assert_eq!(
+        r["skipped_finished"].as_u64().unwrap() as usize,
+        finished - failed_before,
+        "{r}"
+    );
     for t in ["runs.csv", "segments.csv", "deltas.csv"] {
         let a = std::fs::read(whole.join(t)).unwrap();
         let b = std::fs::read(part.join(t)).unwrap();
@@ -1153,7 +1172,7 @@ fn batch_over_a_folder_or_a_csv_manifest_skips_broken_profiles() {
         assert!(out.status.success());
     }
     std::fs::write(profiles.join("broken.csv"), "distance_m,elevation_m\n0,0\n0.05,nan\n").unwrap();
-    let v = json(&[
+    let v = batch_with_failures(&[
         "batch",
         profiles.to_str().unwrap(),
         "--vehicle",
@@ -1187,7 +1206,7 @@ fn batch_over_a_folder_or_a_csv_manifest_skips_broken_profiles() {
         profiles.join("road2.csv").to_str().unwrap(),
     ]);
     assert!(out.status.success());
-    let again = json(&[
+    let again = batch_with_failures(&[
         "batch",
         profiles.to_str().unwrap(),
         "--vehicle",
@@ -1203,7 +1222,8 @@ fn batch_over_a_folder_or_a_csv_manifest_skips_broken_profiles() {
     ]);
     assert_eq!(
         (again["ran"].as_u64(), again["skipped_finished"].as_u64()),
-        (Some(2), Some(4))
+        (Some(4), Some(2)),
+        "the edited profile's two jobs and the two failed ones run again"
     );
     let runs = std::fs::read_to_string(dir.join("o1/runs.csv")).unwrap();
     assert!(!runs.contains("broken.csv") && runs.contains("road1.csv") && runs.contains("road2.csv"));

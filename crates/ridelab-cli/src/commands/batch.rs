@@ -60,6 +60,9 @@ pub fn batch(a: &BatchArgs) -> anyhow::Result<()> {
     let s = run_batch(&m, &base, std::path::Path::new(out), &report)?;
     progress.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
+    for (job, w) in &s.warnings {
+        eprintln!("warning: {job}: {w}");
+    }
     for (job, e) in &s.failed {
         eprintln!("failed: {job}: {e}");
     }
@@ -69,6 +72,7 @@ pub fn batch(a: &BatchArgs) -> anyhow::Result<()> {
             "jobs": s.jobs, "ran": s.ran, "skipped_finished": s.skipped, "failed": s.failed.len(),
             "runs": s.runs, "elapsed_s": elapsed, "runs_per_s": s.runs as f64 / elapsed.max(1e-9),
             "out": out, "written": written,
+            "warnings": s.warnings.iter().map(|(job, w)| json!({"job": job, "warning": w})).collect::<Vec<_>>(),
         }))?,
         Format::Table => {
             outln!(

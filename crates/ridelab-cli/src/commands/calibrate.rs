@@ -154,7 +154,12 @@ fn calibrate_signals(a: &CalibrateArgs, path: &str) -> anyhow::Result<()> {
         .channels
         .iter()
         .map(|c| {
-            base.outputs.iter().position(|o| o.name == c.name).ok_or_else(|| {
+            // The output's name, or its name with the unit suffix of `ride --out` tables.
+            let matches = |o: &ridelab::vehicle::Output| {
+                o.name == c.name
+                    || c.name == format!("{}_{}", o.name, ridelab::report::table::unit_token(o.unit(&base)))
+            };
+            base.outputs.iter().position(matches).ok_or_else(|| {
                 let known: Vec<&str> = base.outputs.iter().map(|o| o.name.as_str()).collect();
                 Error::Data(format!(
                     "{path}: column '{}' is not an output of {}; outputs: {}",

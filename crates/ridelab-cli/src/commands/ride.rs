@@ -5,7 +5,7 @@ use crate::table::{num, render};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use ridelab::report::html::{ReportRun, RideReport};
-use ridelab::report::table::{Table, TableFormat};
+use ridelab::report::table::{Table, TableFormat, squared_unit_token, unit_token};
 use ridelab::ride::{ProfileRide, RideOptions, RideSettings, event_profile};
 use ridelab::road::Event;
 use ridelab::road::contact::Contact;
@@ -261,25 +261,6 @@ pub fn run(q: &Request) -> anyhow::Result<()> {
         eprintln!("warning: {w}");
     }
     report(q.vehicle, road, &lengths, &rides, &segment_iri, &warnings, q.format)
-}
-
-/// A column-name token of a unit: `m/s2` → `m_s2`, `N` → `n`.
-fn unit_token(unit: &str) -> String {
-    unit.replace('/', "_").to_ascii_lowercase()
-}
-
-/// The token of a unit squared, for PSD columns: `m/s2` → `m2_s4`, `N` → `n2`, `rad/s` → `rad2_s2`.
-fn squared_unit_token(unit: &str) -> String {
-    unit.split('/')
-        .map(|part| {
-            let (base, power) = match part.find(|c: char| c.is_ascii_digit()) {
-                Some(i) => (&part[..i], part[i..].parse::<u32>().unwrap_or(1)),
-                None => (part, 1),
-            };
-            format!("{}{}", base.to_ascii_lowercase(), 2 * power)
-        })
-        .collect::<Vec<_>>()
-        .join("_")
 }
 
 /// Writes a run's time histories (`t_s` and every output, `NAME_UNIT`) and their Welch PSDs

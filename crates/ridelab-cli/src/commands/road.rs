@@ -49,7 +49,7 @@ impl ReadArgs {
             sentinel: self.sentinel,
             spacing_m: self.spacing,
         };
-        opt.check()?;
+        opt.check(ridelab::road::read::OptionSpelling::Cli)?;
         Ok(opt)
     }
 }

@@ -40,6 +40,18 @@ pub fn run(name: &str, fs_hz: f64, format: Format) -> anyhow::Result<()> {
         })
         .collect();
     let (err_db, at) = d.realisation_error_db();
+    if !err_db.is_finite()
+        || rows
+            .iter()
+            .any(|r| r.digital.is_some_and(|m| !m.is_finite() || m <= 0.0))
+    {
+        return Err(ridelab::Error::InvalidRequest(format!(
+            "--fs {fs_hz}: at this rate the second-order sections of {} lose all precision (their response is not \
+             finite); use a rate below about 1 MHz",
+            w.as_str()
+        ))
+        .into());
+    }
     match format {
         Format::Json => super::print_json(&json!({
             "weighting": w.as_str(), "fs_hz": fs_hz,

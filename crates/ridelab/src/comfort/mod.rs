@@ -163,6 +163,13 @@ pub fn evaluate(signal_m_s2: &[f64], fs_hz: f64, opt: &Options) -> Result<Evalua
     }
     let digital = DigitalWeighting::design(w, fs_hz);
     let realisation_error = digital.realisation_error_db();
+    if !realisation_error.0.is_finite() && opt.method == WeightingMethod::Time {
+        return Err(Error::InvalidRequest(format!(
+            "at {fs_hz} Hz the second-order sections of {} lose all precision (their response is not finite): \
+             resample the signal to a lower rate or use the frequency-domain method (--method frequency)",
+            w.as_str()
+        )));
+    }
     if realisation_error.0.abs() > REALISATION_TOLERANCE_DB && opt.method == WeightingMethod::Time {
         warnings.push(format!(
             "at {fs_hz} Hz the time-domain {} deviates from the standard's weighting by {:.2} dB at {:.1} Hz; \
@@ -189,6 +196,22 @@ pub fn evaluate(signal_m_s2: &[f64], fs_hz: f64, opt: &Options) -> Result<Evalua
     let crest = peak / aw_time.max(f64::MIN_POSITIVE);
     let mtvv_ratio = mtvv / aw.max(f64::MIN_POSITIVE);
     let vdv_ratio = vdv / (aw * duration_s.powf(0.25)).max(f64::MIN_POSITIVE);
+    // No NaN or infinity leaves as a result: values near the largest `f64` overflow when squared.
+    let results = [
+        ("a_w", aw),
+        ("a_w (time domain)", aw_time),
+        ("a_w (band method)", aw_band),
+        ("VDV", vdv),
+        ("MTVV", mtvv),
+        ("peak", peak),
+    ];
+    if let Some((name, value)) = results.iter().find(|r| !r.1.is_finite()) {
+        let largest = signal_m_s2.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        return Err(Error::Data(format!(
+            "{name} is {value}: the signal's values (up to {largest:e} m/s²) overflow the evaluation; check its units \
+             and magnitudes"
+        )));
+    }
     let (labels, label) = assess::comfort_labels(aw);
     let exposure_s = opt.exposure_s.unwrap_or(duration_s);
     let (health, health_vdv_zone, eu) = match opt.health_factor {

@@ -76,13 +76,9 @@ fn resolve_links(path: &Path) -> Result<PathBuf, Error> {
 
 /// A device, pipe or socket: opened and written, never replaced.
 fn write_through(shown: &Path, target: &Path, contents: &[u8]) -> Result<(), Error> {
-    let mut f = std::fs::OpenOptions::new()
-        .write(true)
-        .open(target)
-        .map_err(|e| Error::io(shown.display(), e))?;
-    f.write_all(contents)
-        .and_then(|()| f.flush())
-        .map_err(|e| Error::io(shown.display(), e))
+    let fail = |e: std::io::Error| Error::io(format!("{}: cannot write", shown.display()), e);
+    let mut f = std::fs::OpenOptions::new().write(true).open(target).map_err(fail)?;
+    f.write_all(contents).and_then(|()| f.flush()).map_err(fail)
 }
 
 /// The temporary for `target` written by the process `pid`.
@@ -103,7 +99,7 @@ fn folder_of(path: &Path) -> &Path {
 /// A regular file or a new one: temporary, sync, rename.
 fn write_replacing(shown: &Path, target: &Path, contents: &[u8]) -> Result<(), Error> {
     let tmp = temporary_name(target, std::process::id());
-    let fail = |e: std::io::Error| Error::io(shown.display(), e);
+    let fail = |e: std::io::Error| Error::io(format!("{}: cannot write", shown.display()), e);
     let written = std::fs::File::create(&tmp).and_then(|mut f| {
         f.write_all(contents)?;
         f.sync_data()

@@ -10,6 +10,27 @@ use arrow_schema::{DataType, Field, Schema};
 use std::path::Path;
 use std::sync::Arc;
 
+/// The column-name token of a unit, so names carry their units (`t_s`, `tyre_force_n`):
+/// `m/s2` → `m_s2`, `N` → `n`, `rad/s` → `rad_s`.
+pub fn unit_token(unit: &str) -> String {
+    unit.replace('/', "_").to_ascii_lowercase()
+}
+
+/// The token of a unit squared, for spectral densities: `m/s2` → `m2_s4`, `N` → `n2`,
+/// `rad/s` → `rad2_s2`.
+pub fn squared_unit_token(unit: &str) -> String {
+    unit.split('/')
+        .map(|part| {
+            let (base, power) = match part.find(|c: char| c.is_ascii_digit()) {
+                Some(i) => (&part[..i], part[i..].parse::<u32>().unwrap_or(1)),
+                None => (part, 1),
+            };
+            format!("{}{}", base.to_ascii_lowercase(), 2 * power)
+        })
+        .collect::<Vec<_>>()
+        .join("_")
+}
+
 /// One column.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Column {

@@ -93,7 +93,7 @@ pub fn parse_erd(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Profile
         )));
     }
     let find = |want: &[&str]| {
-        labels.iter().position(|l| {
+        labels.iter().take(nchan).position(|l| {
             want.iter()
                 .any(|w| l.eq_ignore_ascii_case(w) || l.to_ascii_lowercase().starts_with(w))
         })

@@ -53,6 +53,15 @@ impl Profile {
         if self.left_m.len() < 2 {
             return Err(Error::Data("a profile needs at least two points".into()));
         }
+        let end_m = self.distance_m(self.len() - 1);
+        if !(end_m.is_finite() && self.length_m().is_finite()) {
+            return Err(Error::Data(format!(
+                "{} points at a spacing of {} m from {} m end at a distance that is not finite",
+                self.len(),
+                self.spacing_m,
+                self.start_m
+            )));
+        }
         for (name, t) in self.tracks() {
             if t.len() != self.left_m.len() {
                 return Err(Error::Data("left and right wheel paths differ in length".into()));

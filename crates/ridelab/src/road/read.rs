@@ -81,10 +81,24 @@ pub struct ReadOptions {
     pub spacing_m: Option<f64>,
 }
 
+/// How the reading options are spelled where the user gave them, for messages.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OptionSpelling {
+    /// Command-line options: `--resample`, `--spacing`, `--sentinel`.
+    Cli,
+    /// Batch-manifest keys: `resample_m`, `sentinel`.
+    Manifest,
+}
+
 impl ReadOptions {
-    /// Checks the options themselves (before any file is read); messages name the CLI option.
-    pub fn check(&self) -> Result<(), Error> {
-        for (option, value) in [("--resample", self.resample_m), ("--spacing", self.spacing_m)] {
+    /// Checks the options themselves (before any file is read); messages name the option as
+    /// the user spelled it.
+    pub fn check(&self, spelling: OptionSpelling) -> Result<(), Error> {
+        let (resample, spacing, sentinel) = match spelling {
+            OptionSpelling::Cli => ("--resample", "--spacing", "--sentinel"),
+            OptionSpelling::Manifest => ("resample_m =", "spacing_m =", "sentinel ="),
+        };
+        for (option, value) in [(resample, self.resample_m), (spacing, self.spacing_m)] {
             if let Some(v) = value
                 && !(v.is_finite() && v > 0.0)
             {
@@ -95,7 +109,7 @@ impl ReadOptions {
             && !s.is_finite()
         {
             return Err(Error::InvalidRequest(format!(
-                "--sentinel {s}: give a finite value (NaN and blanks are always invalid points)"
+                "{sentinel} {s}: give a finite value (NaN and blanks are always invalid points)"
             )));
         }
         Ok(())
@@ -195,7 +209,7 @@ fn cells(line: &str) -> Vec<&str> {
 /// (first line `ERDFILEV2.00`) are recognised and read by [`super::erd`]. A UTF-8 byte-order
 /// mark (as spreadsheet programs write) is skipped.
 pub fn parse_profile(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Profile, ReadReport), Error> {
-    opt.check()?;
+    opt.check(OptionSpelling::Cli)?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     if super::erd::is_erd(text) {
         return super::erd::parse_erd(text, origin, opt);

@@ -15,7 +15,7 @@ use crate::report::table::{Table, TableFormat};
 use crate::ride::{RideOptions, ride};
 use crate::road::Profile;
 use crate::road::contact::Contact;
-use crate::road::read::{ReadOptions, read_profile};
+use crate::road::read::{LengthUnit, OptionSpelling, ReadOptions, read_profile};
 use crate::road::synth::{RoadSpec, generate};
 use crate::vehicle::{SetChoice, load};
 use rayon::prelude::*;
@@ -49,6 +49,15 @@ pub struct Manifest {
     pub profile_dirs: Vec<String>,
     /// Resample irregular profiles onto this spacing, m.
     pub resample_m: Option<f64>,
+    /// Unit of the profiles' elevations (m, mm, in, ft) where their headers do not say.
+    pub units: Option<String>,
+    /// Unit of the profiles' distance columns where their headers do not say.
+    pub distance_units: Option<String>,
+    /// Interpolate across invalid points instead of failing the job.
+    #[serde(default)]
+    pub bridge_gaps: bool,
+    /// A value that marks an invalid point, e.g. −9999.
+    pub sentinel: Option<f64>,
     /// Synthetic ISO 8608 roads.
     #[serde(default)]
     pub synthetic: Vec<SyntheticSet>,
@@ -116,16 +125,14 @@ impl RoadSource {
         }
     }
 
-    fn load(&self, resample_m: Option<f64>) -> Result<Profile, Error> {
+    /// The road and what reading it warned about.
+    fn load(&self, read: &ReadOptions) -> Result<(Profile, Vec<String>), Error> {
         match self {
             RoadSource::File(p) => {
-                let opts = ReadOptions {
-                    resample_m,
-                    ..ReadOptions::default()
-                };
-                Ok(read_profile(&p.to_string_lossy(), &opts)?.0)
+                let (profile, report) = read_profile(&p.to_string_lossy(), read)?;
+                Ok((profile, report.warnings))
             }
-            RoadSource::Synthetic(spec, _) => Ok(generate(spec)?.0),
+            RoadSource::Synthetic(spec, _) => Ok((generate(spec)?.0, Vec::new())),
         }
     }
 }
@@ -208,6 +215,10 @@ impl Manifest {
             profiles: Vec::new(),
             profile_dirs: vec![dir.to_string()],
             resample_m: None,
+            units: None,
+            distance_units: None,
+            bridge_gaps: false,
+            sentinel: None,
             synthetic: Vec::new(),
             pairs: Vec::new(),
         }
@@ -299,6 +310,7 @@ impl Manifest {
                 return Err(bad(format!("{key} = {v}: must be a length > 0")));
             }
         }
+        self.read_options().map_err(|e| bad(e.to_string()))?;
         if self.set != "auto" {
             for v in &self.vehicles {
                 if let Ok(doc) = load(v)
@@ -321,7 +333,8 @@ impl Manifest {
             {
                 return Err(at(format!("class = '{c}': give one of A … H")));
             }
-            if !(s.length_m.is_finite() && s.length_m > 0.0) || !(s.spacing_m.is_finite() && s.spacing_m > 0.0) {
+            let positive = |v: f64| v.is_finite() && v > 0.0;
+            if !(positive(s.length_m) && positive(s.spacing_m)) {
                 return Err(at(format!(
                     "length_m = {}, spacing_m = {}: both must be > 0",
                     s.length_m, s.spacing_m
@@ -345,6 +358,29 @@ impl Manifest {
             ));
         }
         Ok(())
+    }
+
+    /// How the manifest's profile files are read.
+    pub fn read_options(&self) -> Result<ReadOptions, Error> {
+        let unit = |key: &str, value: &Option<String>| {
+            value
+                .as_deref()
+                .map(|u| {
+                    LengthUnit::parse(u)
+                        .ok_or_else(|| Error::InvalidRequest(format!("{key} = '{u}': use m, mm, in or ft")))
+                })
+                .transpose()
+        };
+        let opt = ReadOptions {
+            unit: unit("units", &self.units)?,
+            distance_unit: unit("distance_units", &self.distance_units)?,
+            resample_m: self.resample_m,
+            bridge_gaps: self.bridge_gaps,
+            sentinel: self.sentinel,
+            spacing_m: None,
+        };
+        opt.check(OptionSpelling::Manifest)?;
+        Ok(opt)
     }
 
     /// The jobs, in order: every road (files, folders, synthetic sets) with every vehicle.
@@ -444,6 +480,8 @@ pub struct BatchSummary {
     pub runs: usize,
     /// The tables written, in order (a table with no rows is not written).
     pub written: Vec<PathBuf>,
+    /// Warnings of the jobs' roads: (job, warning).
+    pub warnings: Vec<(String, String)>,
 }
 
 /// A finished job as stored in `runs/`.
@@ -454,11 +492,14 @@ struct JobFile {
     runs: Vec<Vec<(String, serde_json::Value)>>,
     segments: Vec<Vec<(String, serde_json::Value)>>,
     error: Option<String>,
+    /// What reading the road warned about (see [`crate::road::read::plausibility`]).
+    #[serde(default)]
+    warnings: Vec<String>,
 }
 
 fn run_job(job: &Job, key: &str, m: &Manifest) -> Result<JobFile, Error> {
     use serde_json::json;
-    let profile = job.road.load(m.resample_m)?;
+    let (profile, warnings) = job.road.load(&m.read_options()?)?;
     let (_, overall) = crate::roughness::iri::roughness(&profile, profile.length_m())?;
     let fits = crate::roughness::iso8608::fit_profile(&profile)?;
     let (gd, w) = fits
@@ -535,6 +576,7 @@ fn run_job(job: &Job, key: &str, m: &Manifest) -> Result<JobFile, Error> {
         runs,
         segments,
         error: None,
+        warnings,
     })
 }
 
@@ -683,6 +725,7 @@ pub fn run_batch(
             runs: Vec::new(),
             segments: Vec::new(),
             error: Some(e.to_string()),
+            warnings: Vec::new(),
         });
         let text = serde_json::to_string(&file).map_err(|e| Error::Numerical(format!("batch job {i}: {e}")))?;
         crate::report::write_output(&path_of(i), text.as_bytes())?;
@@ -694,12 +737,15 @@ pub fn run_batch(
     let mut runs = Vec::new();
     let mut segments = Vec::new();
     let mut failed = Vec::new();
+    let mut warnings = Vec::new();
     for (i, job) in jobs.iter().enumerate() {
         let f = read_job(&path_of(i), &keys[i])
             .ok_or_else(|| Error::Numerical(format!("batch: job {i} has no result file")))?;
+        let name = format!("{} with {}", job.road.name(), job.vehicle);
         if let Some(e) = f.error {
-            failed.push((format!("{} with {}", job.road.name(), job.vehicle), e));
+            failed.push((name.clone(), e));
         }
+        warnings.extend(f.warnings.into_iter().map(|w| (name.clone(), w)));
         runs.extend(f.runs);
         segments.extend(f.segments);
     }
@@ -734,5 +780,6 @@ pub fn run_batch(
         failed,
         runs: n_runs,
         written: tables,
+        warnings,
     })
 }

@@ -1,0 +1,697 @@
+//! The inputs of a hostile-input campaign against the `ridelab` binary, one test per defect it
+//! found: each gives the input, and checks the exit code, the message and what is on the file
+//! system afterwards. Nothing wrong may leave silently: no NaN as a result, no wrong number with
+//! exit code 0, no damage to what is at an output path, no panic.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn ridelab_in(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ridelab"))
+        .args(args)
+        .current_dir(dir)
+        .envs(env.iter().copied())
+        .output()
+        .expect("run ridelab")
+}
+
+fn ridelab(dir: &Path, args: &[&str]) -> Output {
+    ridelab_in(dir, args, &[])
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Runs and asserts exit 0; returns stdout parsed as JSON.
+fn json(dir: &Path, args: &[&str]) -> Value {
+    let out = ridelab(dir, args);
+    assert!(out.status.success(), "ridelab {args:?} failed: {}", stderr(&out));
+    serde_json::from_slice(&out.stdout).expect("stdout is one JSON document")
+}
+
+/// Asserts the exit code, nothing on stdout, and every part in stderr; returns stderr.
+fn fails(dir: &Path, args: &[&str], code: i32, parts: &[&str]) -> String {
+    fails_env(dir, args, &[], code, parts)
+}
+
+fn fails_env(dir: &Path, args: &[&str], env: &[(&str, &str)], code: i32, parts: &[&str]) -> String {
+    let out = ridelab_in(dir, args, env);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(code), "ridelab {args:?}: {err}");
+    assert!(out.stdout.is_empty(), "ridelab {args:?}: nothing on stdout on error");
+    assert!(!err.contains("panicked"), "ridelab {args:?} panicked: {err}");
+    for p in parts {
+        assert!(err.contains(p), "ridelab {args:?}: stderr {err:?} lacks {p:?}");
+    }
+    err
+}
+
+fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ridelab-hostile-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A one-track class C profile of 200 m at 0.25 m in metres, as `(distance_m, elevation_m)`.
+fn profile_points(dir: &Path) -> Vec<(f64, f64)> {
+    let out = ridelab(
+        dir,
+        &[
+            "road",
+            "generate",
+            "--class",
+            "C",
+            "--length",
+            "200",
+            "--spacing",
+            "0.25",
+            "--seed",
+            "3",
+        ],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let (d, z) = l.split_once(',').unwrap();
+            (d.parse().unwrap(), z.parse().unwrap())
+        })
+        .collect()
+}
+
+fn write_profile(dir: &Path, name: &str, header: &str, rows: impl Iterator<Item = (f64, f64)>) -> String {
+    let mut s = format!("{header}\n");
+    for (d, z) in rows {
+        s += &format!("{d},{z}\n");
+    }
+    std::fs::write(dir.join(name), s).unwrap();
+    name.to_string()
+}
+
+fn overall_iri(dir: &Path, args: &[&str]) -> f64 {
+    let mut a = vec!["road", "iri"];
+    a.extend_from_slice(args);
+    a.extend_from_slice(&["--segment", "1000", "--format", "json"]);
+    json(dir, &a)["overall"]["iri_m_per_km"].as_f64().unwrap()
+}
+
+// 1. Outputs never replace what is at the path.
+
+#[test]
+fn outputs_go_to_stdout_devices_links_and_pipes_without_replacing_them() {
+    let dir = temp_dir("outputs");
+    let generate = [
+        "road",
+        "generate",
+        "--class",
+        "C",
+        "--length",
+        "50",
+        "--spacing",
+        "0.25",
+    ];
+    // `-` is standard output.
+    let out = ridelab(&dir, &[&generate[..], &["-o", "-"]].concat());
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(String::from_utf8_lossy(&out.stdout).starts_with("distance_m,elevation_m\n0.0,"));
+    // A character device is written through: /dev/null stays a device.
+    let out = ridelab(&dir, &[&generate[..], &["-o", "/dev/null"]].concat());
+    assert!(out.status.success(), "{}", stderr(&out));
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        assert!(std::fs::metadata("/dev/null").unwrap().file_type().is_char_device());
+        // A full device is an I/O failure (exit 1), not bad input.
+        if Path::new("/dev/full").exists() {
+            fails(
+                &dir,
+                &[&generate[..], &["-o", "/dev/full"]].concat(),
+                1,
+                &["/dev/full", "No space left"],
+            );
+            assert!(std::fs::metadata("/dev/full").unwrap().file_type().is_char_device());
+        }
+        // A symbolic link is written through: the link stays, its target gets the profile.
+        std::fs::write(dir.join("target.csv"), "old").unwrap();
+        std::os::unix::fs::symlink("target.csv", dir.join("link.csv")).unwrap();
+        let out = ridelab(&dir, &[&generate[..], &["-o", "link.csv"]].concat());
+        assert!(out.status.success(), "{}", stderr(&out));
+        assert!(
+            std::fs::symlink_metadata(dir.join("link.csv"))
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert!(
+            std::fs::read_to_string(dir.join("target.csv"))
+                .unwrap()
+                .starts_with("distance_m")
+        );
+        // A named pipe is written into, and its reader gets the profile.
+        let fifo = dir.join("pipe.csv");
+        let made = Command::new("mkfifo").arg(&fifo).status();
+        if made.is_ok_and(|s| s.success()) {
+            let reader = {
+                let fifo = fifo.clone();
+                std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+            };
+            let out = ridelab(&dir, &[&generate[..], &["-o", "pipe.csv"]].concat());
+            assert!(out.status.success(), "{}", stderr(&out));
+            assert!(reader.join().unwrap().starts_with("distance_m"));
+            assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
+        }
+    }
+    // A folder is refused, and left alone.
+    std::fs::create_dir_all(dir.join("folder")).unwrap();
+    fails(
+        &dir,
+        &[&generate[..], &["-o", "folder"]].concat(),
+        2,
+        &["folder", "is a folder"],
+    );
+    assert!(dir.join("folder").is_dir());
+}
+
+#[cfg(unix)]
+#[test]
+fn a_full_standard_output_is_an_error_not_a_panic() {
+    if !Path::new("/dev/full").exists() {
+        return;
+    }
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_ridelab"))
+        .args(["models"])
+        .stdout(Stdio::from(full))
+        .output()
+        .unwrap();
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("standard output") && err.contains("No space left"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+// 3, 4, 5. Units, byte-order marks and plausibility of profile files.
+
+#[test]
+fn distance_units_in_the_header_are_honoured() {
+    let dir = temp_dir("distance-units");
+    let pts = profile_points(&dir);
+    let metres = write_profile(&dir, "m.csv", "distance_m,elevation_m", pts.iter().copied());
+    let feet = write_profile(
+        &dir,
+        "ft.csv",
+        "distance_ft,elevation_m",
+        pts.iter().map(|(d, z)| (d / 0.3048, *z)),
+    );
+    let mm = write_profile(
+        &dir,
+        "mm.csv",
+        "distance_mm,elevation_m",
+        pts.iter().map(|(d, z)| (d * 1000.0, *z)),
+    );
+    let reference = overall_iri(&dir, &[&metres]);
+    assert!(reference > 1.0, "a class C road has an IRI of a few m/km: {reference}");
+    for f in [&feet, &mm] {
+        let iri = overall_iri(&dir, &[f]);
+        assert!((iri - reference).abs() < 1e-9 * reference, "{f}: {iri} vs {reference}");
+    }
+    // The option overrides the header.
+    let plain = write_profile(
+        &dir,
+        "plain.csv",
+        "distance,elevation",
+        pts.iter().map(|(d, z)| (d / 0.3048, *z)),
+    );
+    let iri = overall_iri(&dir, &[&plain, "--distance-units", "ft"]);
+    assert!((iri - reference).abs() < 1e-9 * reference);
+    let info = json(&dir, &["road", "info", &feet, "--format", "json"]);
+    assert!((info["length_m"].as_f64().unwrap() - 200.0).abs() < 1e-9);
+    assert_eq!(info["distance_unit"], "ft");
+}
+
+#[test]
+fn a_byte_order_mark_is_skipped_and_a_distance_never_becomes_elevations() {
+    let dir = temp_dir("bom");
+    let pts = profile_points(&dir);
+    let plain = write_profile(&dir, "plain.csv", "distance_m,elevation_m", pts.iter().copied());
+    let text = std::fs::read_to_string(dir.join(&plain)).unwrap();
+    std::fs::write(dir.join("bom.csv"), format!("\u{feff}{text}")).unwrap();
+    assert_eq!(overall_iri(&dir, &["bom.csv"]), overall_iri(&dir, &[&plain]));
+    // --spacing with a distance column is refused rather than ignored.
+    fails(
+        &dir,
+        &["road", "iri", "bom.csv", "--spacing", "0.25"],
+        2,
+        &["distance_m", "drop --spacing"],
+    );
+    // A steadily increasing column under another name is not read as a wheel path.
+    write_profile(&dir, "renamed.csv", "a,b", pts.iter().copied());
+    fails(
+        &dir,
+        &["road", "iri", "renamed.csv", "--spacing", "0.25"],
+        2,
+        &["column 1 ('a')", "like a distance"],
+    );
+}
+
+#[test]
+fn millimetres_read_as_metres_are_warned_about_with_the_likely_unit() {
+    let dir = temp_dir("mm");
+    let pts = profile_points(&dir);
+    let mm = write_profile(
+        &dir,
+        "mm.csv",
+        "distance,elevation",
+        pts.iter().map(|(d, z)| (*d, z * 1000.0)),
+    );
+    let out = ridelab(&dir, &["road", "iri", &mm, "--format", "json"]);
+    assert!(out.status.success());
+    let err = stderr(&out);
+    assert!(err.contains("warning") && err.contains("--units mm"), "{err}");
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(!doc["warnings"].as_array().unwrap().is_empty());
+    // With the unit given, the warning goes and the IRI is the metre file's.
+    let metres = write_profile(&dir, "m.csv", "distance,elevation", pts.iter().copied());
+    let out = ridelab(&dir, &["road", "iri", &mm, "--units", "mm"]);
+    assert!(
+        out.status.success() && !stderr(&out).contains("warning"),
+        "{}",
+        stderr(&out)
+    );
+    let a = overall_iri(&dir, &[&mm, "--units", "mm"]);
+    let b = overall_iri(&dir, &[&metres]);
+    assert!((a - b).abs() < 1e-9 * b);
+    // `ride` reads the same options (13).
+    let out = ridelab(
+        &dir,
+        &[
+            "ride",
+            "golden-car",
+            "--road",
+            &mm,
+            "--units",
+            "mm",
+            "--speed",
+            "80",
+            "--format",
+            "json",
+        ],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(!stderr(&out).contains("does not look like a road"));
+}
+
+// 6. Time steps that cannot see the road or the model.
+
+#[test]
+fn events_between_steps_and_modes_above_nyquist_are_refused() {
+    let dir = temp_dir("sampling");
+    fails(
+        &dir,
+        &[
+            "ride",
+            "golden-car",
+            "--bump",
+            "pothole:0.05,0.2",
+            "--speed",
+            "100",
+            "--dt-ms",
+            "10",
+        ],
+        2,
+        &["fall between", "--dt-ms"],
+    );
+    fails(
+        &dir,
+        &["ride", "golden-car", "--bump", "pothole:0.05,0.2", "--speed", "1e6"],
+        2,
+        &["fall between"],
+    );
+    // At 100 ms the Golden Car's wheel hop (10 Hz) is above the 5 Hz Nyquist frequency.
+    fails(
+        &dir,
+        &[
+            "ride",
+            "golden-car",
+            "--bump",
+            "half-sine:0.05,1.0",
+            "--speed",
+            "10",
+            "--dt-ms",
+            "100",
+        ],
+        2,
+        &["Nyquist", "wheel.bounce", "--dt-ms"],
+    );
+    // The default step sees the pothole, and the tyre loses contact.
+    let v = json(
+        &dir,
+        &[
+            "ride",
+            "golden-car",
+            "--bump",
+            "pothole:0.05,0.2",
+            "--speed",
+            "100",
+            "--format",
+            "json",
+        ],
+    );
+    assert_eq!(v["runs"][0]["tyres"][0]["lost_contact"], true);
+}
+
+#[test]
+fn a_stiff_tyre_is_ill_conditioned_not_singular_and_its_fast_mode_is_refused_by_ride() {
+    let dir = temp_dir("stiff");
+    let model = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/golden-car.toml")).unwrap();
+    // The Golden Car's tyre stiffness (per unit sprung mass) raised to 1e15.
+    let stiff = model
+        .lines()
+        .map(|l| {
+            if l.trim_start().starts_with("tyre_k") {
+                "tyre_k = 1e15".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert_ne!(stiff, model, "the model has a tyre_k parameter");
+    std::fs::write(dir.join("stiff.toml"), stiff).unwrap();
+    let modes = json(&dir, &["modes", "stiff.toml", "--format", "json"]);
+    let fastest = modes["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["undamped_hz"].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert!(fastest > 1e5, "the tyre mode is very fast: {fastest} Hz");
+    fails(
+        &dir,
+        &["ride", "stiff.toml", "--bump", "half-sine:0.05,1.0", "--speed", "40"],
+        2,
+        &["Nyquist", "--dt-ms"],
+    );
+}
+
+// 7. No NaN or infinity as a result.
+
+#[test]
+fn overflowing_values_are_refused_not_printed_as_results() {
+    let dir = temp_dir("overflow");
+    let pts = profile_points(&dir);
+    let mut rows: Vec<(f64, f64)> = pts.clone();
+    rows[100].1 = 1e308;
+    let huge = write_profile(&dir, "huge.csv", "distance_m,elevation_m", rows.into_iter());
+    fails(
+        &dir,
+        &["road", "iri", &huge],
+        2,
+        &["line 102", "not a road elevation", "--sentinel"],
+    );
+    fails(
+        &dir,
+        &["ride", "golden-car", "--bump", "half-sine:1e308,1.0", "--speed", "40"],
+        2,
+        &["not a road elevation"],
+    );
+    let mut s = String::from("time,seat_z\n");
+    for i in 0..2000 {
+        let a = if i == 1000 { 1e300 } else { (i as f64 * 0.04).sin() };
+        s += &format!("{},{a}\n", i as f64 / 250.0);
+    }
+    std::fs::write(dir.join("seat.csv"), s).unwrap();
+    fails(&dir, &["comfort", "seat.csv"], 2, &["overflow", "1e300"]);
+    fails(&dir, &["weighting", "wk", "--fs", "1e12"], 2, &["--fs", "precision"]);
+}
+
+// 8, 2. The batch: values checked up front, failures retried and reported, keys on every setting.
+
+fn write_batch(dir: &Path, body: &str) -> String {
+    std::fs::write(dir.join("batch.toml"), body).unwrap();
+    "batch.toml".into()
+}
+
+#[test]
+fn batch_refuses_bad_manifest_values_before_running_anything() {
+    let dir = temp_dir("batch-values");
+    let base = "vehicles = [\"golden-car\"]\nspeeds_kmh = [80]\n";
+    let road = "[[synthetic]]\nclass = \"C\"\ncount = 1\nlength_m = 100\nspacing_m = 0.25\n";
+    for (extra, parts) in [
+        ("dt_ms = 0\n", &["dt_ms = 0"][..]),
+        ("segment_m = -1\n", &["segment_m = -1"][..]),
+        ("resample_m = 0\n", &["resample_m = 0"][..]),
+    ] {
+        let m = write_batch(&dir, &format!("{base}{extra}{road}"));
+        fails(&dir, &["batch", &m, "--out", "out"], 2, parts);
+        assert!(!dir.join("out/runs.csv").exists());
+    }
+    let m = write_batch(&dir, base);
+    fails(&dir, &["batch", &m, "--out", "out"], 2, &["no roads"]);
+    let m = write_batch(
+        &dir,
+        &format!("{base}[[synthetic]]\nclass = \"Cxyz\"\ncount = 1\nlength_m = 100\nspacing_m = 0.25\n"),
+    );
+    fails(&dir, &["batch", &m, "--out", "out"], 2, &["Cxyz", "A … H"]);
+    let m = write_batch(
+        &dir,
+        &format!("{base}[[synthetic]]\nclass = \"C\"\ncount = 1000000000\nlength_m = 100\nspacing_m = 0.25\n"),
+    );
+    fails(&dir, &["batch", &m, "--out", "out"], 2, &["jobs", "RIDELAB_MAX_JOBS"]);
+}
+
+#[test]
+fn batch_reruns_a_job_when_a_reading_option_changes_and_retries_failures() {
+    let dir = temp_dir("batch-key");
+    // An irregular profile: every other interval 0.2 m instead of 0.3 m.
+    let mut s = String::from("distance_m,elevation_m\n");
+    let mut x = 0.0;
+    for i in 0..800 {
+        s += &format!("{x},{}\n", 0.003 * (x * 1.7_f64).sin() + 0.001 * (x * 9.1_f64).cos());
+        x += if i % 2 == 0 { 0.2 } else { 0.3 };
+    }
+    std::fs::write(dir.join("irregular.csv"), s).unwrap();
+    let manifest = |resample: f64| {
+        write_batch(
+            &dir,
+            &format!(
+                "vehicles = [\"golden-car\"]\nspeeds_kmh = [80]\nresample_m = {resample}\nprofiles = [\"irregular.csv\", \"later.csv\"]\n"
+            ),
+        )
+    };
+    let iri = |dir: &Path| -> f64 {
+        let t = std::fs::read_to_string(dir.join("out/runs.csv")).unwrap();
+        let mut lines = t.lines();
+        let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let k = head.iter().position(|h| *h == "iri_left_m_per_km").unwrap();
+        row[k].parse().unwrap()
+    };
+    let m = manifest(0.25);
+    // later.csv is missing: that job fails, the batch exits 3, says so and prints its summary.
+    let out = ridelab(&dir, &["batch", &m, "--out", "out", "--format", "json"]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(3), "{err}");
+    assert!(err.contains("later.csv") && err.contains("1 of 2 jobs failed"), "{err}");
+    let summary: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(summary["failed"], 1);
+    let written: Vec<&str> = summary["written"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w.as_str().unwrap())
+        .collect();
+    assert!(written.iter().any(|w| w.ends_with("runs.csv")) && !written.iter().any(|w| w.contains("deltas")));
+    let first = iri(&dir);
+    // A one-track road has no right wheel path: an empty cell, never NaN.
+    let runs = std::fs::read_to_string(dir.join("out/runs.csv")).unwrap();
+    assert!(!runs.contains("NaN") && !runs.contains("inf"), "{runs}");
+    // Another resampling spacing is another result: the job runs again.
+    let m = manifest(0.1);
+    std::fs::copy(dir.join("irregular.csv"), dir.join("later.csv")).unwrap();
+    let v = json(&dir, &["batch", &m, "--out", "out", "--format", "json"]);
+    assert_eq!(v["ran"], 2, "{v}");
+    assert_eq!(v["failed"], 0);
+    assert_ne!(iri(&dir), first);
+    // Nothing changed: nothing runs.
+    let v = json(&dir, &["batch", &m, "--out", "out", "--format", "json"]);
+    assert_eq!(v["ran"], 0);
+}
+
+// 9, 10. Sizes checked before allocating.
+
+#[test]
+fn requests_too_large_for_memory_are_refused_before_allocating() {
+    let dir = temp_dir("sizes");
+    std::fs::write(
+        dir.join("big.erd"),
+        "ERDFILEV2.00\n1, 1000000000000000000, 1, 1, 1, 0.25, 0, 0, 0\nUNITS   m\nEND\n0.0\n0.1\n",
+    )
+    .unwrap();
+    fails(&dir, &["road", "info", "big.erd"], 2, &["points", "RIDELAB_MAX_POINTS"]);
+    let pts = profile_points(&dir);
+    // Irregular, so that --resample applies.
+    let irregular = write_profile(
+        &dir,
+        "irr.csv",
+        "distance_m,elevation_m",
+        pts.iter()
+            .enumerate()
+            .map(|(i, (d, z))| (d + if i % 2 == 0 { 0.0 } else { 0.1 }, *z)),
+    );
+    fails(
+        &dir,
+        &["road", "iri", &irregular, "--resample", "1e-9"],
+        2,
+        &["--resample", "RIDELAB_MAX_POINTS"],
+    );
+    fails(
+        &dir,
+        &["road", "iri", &irregular, "--resample", "0"],
+        2,
+        &["--resample 0 m"],
+    );
+    fails(
+        &dir,
+        &[
+            "road",
+            "generate",
+            "--class",
+            "C",
+            "--length",
+            "1e9",
+            "--spacing",
+            "0.001",
+        ],
+        2,
+        &["RIDELAB_MAX_POINTS"],
+    );
+    // A ride at a walking pace of 1 m/h over 1 km would record for 40 days.
+    let started = std::time::Instant::now();
+    fails(
+        &dir,
+        &[
+            "ride",
+            "golden-car",
+            "--road",
+            "class:C,length=1000",
+            "--speed",
+            "0.001",
+        ],
+        2,
+        &["GB", "RIDELAB_MAX_MEMORY_GB"],
+    );
+    assert!(started.elapsed().as_secs() < 30, "refused before running");
+}
+
+// 11. Interrupted writes leave nothing that looks finished.
+
+#[test]
+fn ride_out_cleans_stale_temporaries_and_lists_what_it_wrote() {
+    let dir = temp_dir("out-marker");
+    let out = dir.join("runs");
+    std::fs::create_dir_all(&out).unwrap();
+    // A temporary of a process that no longer runs, and one of this (running) process.
+    let stale = out.join(".golden-car_80kmh_time.csv.ridelab-4000000000.tmp");
+    let live = out.join(format!(".other.csv.ridelab-{}.tmp", std::process::id()));
+    std::fs::write(&stale, "partial").unwrap();
+    std::fs::write(&live, "in progress").unwrap();
+    std::fs::write(out.join("ridelab-outputs.json"), "{\"stale\": true}").unwrap();
+    let v = ridelab(
+        &dir,
+        &[
+            "ride",
+            "golden-car",
+            "--road",
+            "class:C,length=200",
+            "--speed",
+            "80",
+            "--out",
+            "runs",
+        ],
+    );
+    assert!(v.status.success(), "{}", stderr(&v));
+    assert!(!stale.exists(), "the dead process's temporary is removed");
+    assert!(live.exists(), "a running process's temporary is left alone");
+    let listing: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("ridelab-outputs.json")).unwrap()).unwrap();
+    assert_eq!(listing["complete"], true);
+    let files: Vec<&str> = listing["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_str().unwrap())
+        .collect();
+    assert_eq!(files, ["golden-car_80kmh_time.csv", "golden-car_80kmh_psd.csv"]);
+    for f in &files {
+        assert!(out.join(f).exists());
+    }
+    assert!(stderr(&v).contains("wrote 2 files"));
+    // 16: column names carry units; numbers are in shortest form.
+    let time = std::fs::read_to_string(out.join(files[0])).unwrap();
+    let header = time.lines().next().unwrap();
+    assert!(header.starts_with("t_s,"), "{header}");
+    for name in header.split(',').skip(1) {
+        assert!(
+            ["_m", "_m_s", "_m_s2", "_n", "_rad", "_rad_s", "_rad_s2"]
+                .iter()
+                .any(|u| name.ends_with(u)),
+            "column {name} names its unit"
+        );
+    }
+    let psd = std::fs::read_to_string(out.join(files[1])).unwrap();
+    assert!(psd.lines().next().unwrap().contains("_psd_m2_s4_per_hz"));
+}
+
+// 15. Options: negative numbers, strict keys, messages that name the option.
+
+#[test]
+fn option_values_are_parsed_strictly_and_errors_name_the_option() {
+    let dir = temp_dir("options");
+    fails(
+        &dir,
+        &["ride", "golden-car", "--bump", "step:0.01", "--speed", "-10"],
+        2,
+        &["--speed -10 km/h must be > 0"],
+    );
+    for (road, part) in [
+        ("class:C,seed=-3", "seed '-3'"),
+        ("class:C,seed=1.9", "seed '1.9'"),
+        ("class:Cxyz", "class 'Cxyz'"),
+        ("class:C,length=-5", "length '-5'"),
+    ] {
+        fails(
+            &dir,
+            &["ride", "golden-car", "--road", road, "--speed", "80"],
+            2,
+            &[part],
+        );
+    }
+    let pts = profile_points(&dir);
+    let p = write_profile(&dir, "p.csv", "distance_m,elevation_m", pts.into_iter());
+    fails(
+        &dir,
+        &["road", "iri", &p, "--segment", "1e-6"],
+        2,
+        &["--segment", "shorter than the profile spacing"],
+    );
+    let mut s = String::from("time,seat_z\n");
+    for i in 0..1000 {
+        s += &format!("{},{}\n", i as f64 / 250.0, (i as f64 * 0.1).sin());
+    }
+    std::fs::write(dir.join("seat.csv"), s).unwrap();
+    fails(
+        &dir,
+        &["comfort", "seat.csv", "--fs", "250"],
+        2,
+        &["'time'", "drop --fs"],
+    );
+}
