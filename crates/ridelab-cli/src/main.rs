@@ -3,22 +3,47 @@
 //! document on stdout. Errors go to stderr; exit code 2 for bad input, 1 for other failures, 3 when
 //! a batch finished but some of its jobs failed.
 
-/// `print!` that reports a failed write to standard output (a full disk, a closed descriptor) as
-/// an error instead of panicking.
+/// `print!` of results: reports a failed write (a full disk, a closed descriptor) as an error
+/// instead of panicking, and goes to standard error when a file output took standard output
+/// ([`output_path`]).
 macro_rules! out {
     ($($arg:tt)*) => {
-        ridelab::report::output::write_stdout(format!($($arg)*).as_bytes())
+        $crate::print_results(format!($($arg)*).as_bytes())
     };
 }
 
-/// `println!` with the error handling of [`out!`].
+/// `println!` of results, as [`out!`].
 macro_rules! outln {
     () => {
-        ridelab::report::output::write_stdout(b"\n")
+        $crate::print_results(b"\n")
     };
     ($($arg:tt)*) => {
-        ridelab::report::output::write_stdout(format!("{}\n", format_args!($($arg)*)).as_bytes())
+        $crate::print_results(format!("{}\n", format_args!($($arg)*)).as_bytes())
     };
+}
+
+/// Set when a file output (`-o -`, `--report -`, `--plot -`) takes standard output.
+static STDOUT_TAKEN: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// The path of a file output; `-` (standard output) sends the printed results to standard error
+/// instead, so that what is piped on is the file alone.
+pub fn output_path(path: &str) -> &std::path::Path {
+    if path == ridelab::report::output::STDOUT {
+        STDOUT_TAKEN.store(true, std::sync::atomic::Ordering::SeqCst);
+    }
+    std::path::Path::new(path)
+}
+
+/// Prints results on standard output, or on standard error when a file output took it.
+fn print_results(bytes: &[u8]) -> Result<(), ridelab::Error> {
+    use std::io::Write;
+    if STDOUT_TAKEN.load(std::sync::atomic::Ordering::SeqCst) {
+        let mut err = std::io::stderr().lock();
+        err.write_all(bytes)
+            .map_err(|e| ridelab::Error::io("standard error", e))
+    } else {
+        ridelab::report::output::write_stdout(bytes)
+    }
 }
 
 mod commands;

@@ -166,6 +166,17 @@ fn outputs_go_to_stdout_devices_links_and_pipes_without_replacing_them() {
             assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
         }
     }
+    // `--report -`: standard output carries the report alone; the results table goes to stderr.
+    let ride = ["ride", "golden-car", "--road", "class:C,length=200", "--speed", "80"];
+    let out = ridelab(&dir, &[&ride[..], &["--report", "-"]].concat());
+    assert!(out.status.success(), "{}", stderr(&out));
+    let html = String::from_utf8_lossy(&out.stdout);
+    assert!(html.starts_with("<!DOCTYPE html>") && html.trim_end().ends_with("</html>"));
+    assert!(stderr(&out).contains("aw_m_s2"));
+    // `/dev/stdout` on a pipe (a magic link to `pipe:[…]`) is written through.
+    let out = ridelab(&dir, &[&ride[..], &["--report", "/dev/stdout"]].concat());
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(String::from_utf8_lossy(&out.stdout).starts_with("<!DOCTYPE html>"));
     // A folder is refused, and left alone.
     std::fs::create_dir_all(dir.join("folder")).unwrap();
     fails(

@@ -104,7 +104,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             panels.extend(plot_panels(&ch.name, &ch.values_m_s2, record.fs_hz, e, method));
         }
         let svg = ridelab::report::plot::svg(&panels, 900, 300)?;
-        ridelab::report::write_output(std::path::Path::new(path), svg.as_bytes())?;
+        ridelab::report::write_output(crate::output_path(path), svg.as_bytes())?;
     }
     match a.format {
         Format::Json => {

@@ -13,6 +13,8 @@ const SAPIENZA_A: &str = include_str!("../../../../courses/sapienza-a.toml");
 
 pub fn run(report_path: &str) -> anyhow::Result<()> {
     let started = std::time::Instant::now();
+    // Before anything is printed: with `--report -` the printout goes to standard error.
+    let report_file = crate::output_path(report_path);
     outln!("ridelab demo — rides of three built-in vehicles, ISO 2631-1 comfort and dynamic tyre forces\n")?;
 
     outln!("1. full-car-8dof-sapienza over hump course A (two 43 mm trapezoidal humps 75 m apart),")?;
@@ -148,7 +150,7 @@ pub fn run(report_path: &str) -> anyhow::Result<()> {
         profile: &road,
         runs: &report_runs,
     })?;
-    ridelab::report::write_output(std::path::Path::new(report_path), html.as_bytes())?;
+    ridelab::report::write_output(report_file, html.as_bytes())?;
     outln!(
         "\nHTML report of the bus runs: {report_path} ({} kB). Done in {:.2} s.",
         html.len() / 1000,

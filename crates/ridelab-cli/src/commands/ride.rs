@@ -246,7 +246,7 @@ pub fn run(q: &Request) -> anyhow::Result<()> {
             profile: &runs[0].0,
             runs: &report_runs,
         })?;
-        ridelab::report::write_output(std::path::Path::new(path), html.as_bytes())?;
+        ridelab::report::write_output(crate::output_path(path), html.as_bytes())?;
     }
     let segment_iri = match q.segment_m {
         Some(seg) => runs

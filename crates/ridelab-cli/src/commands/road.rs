@@ -242,7 +242,7 @@ pub fn psd(a: &ProfileArgs, plot: Option<&str>, format: Format) -> anyhow::Resul
             p.spacing_m,
         );
         let svg = ridelab::report::plot::svg(&[panel], 900, 500)?;
-        ridelab::report::write_output(std::path::Path::new(path), svg.as_bytes())?;
+        ridelab::report::write_output(crate::output_path(path), svg.as_bytes())?;
     }
     let one = |f: &iso8608::Iso8608Fit| {
         json!({
@@ -372,7 +372,7 @@ pub fn generate_road(g: &GenerateArgs) -> anyhow::Result<()> {
 fn write_profile(p: &Profile, output: Option<&str>) -> anyhow::Result<()> {
     let csv = to_csv(p);
     match output {
-        Some(path) => ridelab::report::write_output(std::path::Path::new(path), csv.as_bytes())?,
+        Some(path) => ridelab::report::write_output(crate::output_path(path), csv.as_bytes())?,
         None => out!("{csv}")?,
     }
     Ok(())

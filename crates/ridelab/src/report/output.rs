@@ -32,14 +32,21 @@ pub fn write_output(path: &Path, contents: &[u8]) -> Result<(), Error> {
     if path.as_os_str() == STDOUT {
         return write_stdout(contents);
     }
-    let target = resolve_links(path)?;
-    match std::fs::metadata(&target) {
+    // `metadata` follows links the way the kernel does, including the magic links of `/proc`
+    // (`/dev/stdout` → `/proc/self/fd/1` → `pipe:[…]`), which `read_link` cannot follow by name.
+    match std::fs::metadata(path) {
         Ok(meta) if meta.is_dir() => Err(Error::io(
             path.display(),
             std::io::Error::new(std::io::ErrorKind::IsADirectory, "is a folder; name a file"),
         )),
-        Ok(meta) if !meta.is_file() => write_through(path, &target, contents),
-        _ => write_replacing(path, &target, contents),
+        Ok(meta) if !meta.is_file() => write_through(path, contents),
+        // An existing file, possibly behind links: the file itself is replaced, the links stay.
+        Ok(_) => {
+            let target = std::fs::canonicalize(path).map_err(|e| Error::io(path.display(), e))?;
+            write_replacing(path, &target, contents)
+        }
+        // A new file, or a dangling link whose target is created.
+        Err(_) => write_replacing(path, &resolve_links(path)?, contents),
     }
 }
 
@@ -52,8 +59,8 @@ pub fn write_stdout(contents: &[u8]) -> Result<(), Error> {
         .map_err(|e| Error::io("standard output", e))
 }
 
-/// Follows symbolic links (up to 40, as the kernel does) to the path that is finally written. A
-/// dangling link resolves to the file it names, which is then created.
+/// Follows the symbolic links of a path that does not exist yet (up to 40, as the kernel does) to
+/// the file that is to be created: a dangling link resolves to the file it names.
 fn resolve_links(path: &Path) -> Result<PathBuf, Error> {
     let mut p = path.to_path_buf();
     for _ in 0..40 {
@@ -75,7 +82,8 @@ fn resolve_links(path: &Path) -> Result<PathBuf, Error> {
 }
 
 /// A device, pipe or socket: opened and written, never replaced.
-fn write_through(shown: &Path, target: &Path, contents: &[u8]) -> Result<(), Error> {
+fn write_through(target: &Path, contents: &[u8]) -> Result<(), Error> {
+    let shown = target;
     let fail = |e: std::io::Error| Error::io(format!("{}: cannot write", shown.display()), e);
     let mut f = std::fs::OpenOptions::new().write(true).open(target).map_err(fail)?;
     f.write_all(contents).and_then(|()| f.flush()).map_err(fail)
