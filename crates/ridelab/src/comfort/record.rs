@@ -128,7 +128,15 @@ pub fn parse_csv(text: &str, origin: &str, timing: &Timing, unit: AccelUnit) -> 
                 }
                 time.push(v);
             } else {
-                cols[j].push(v * scale);
+                let a = v * scale;
+                if !a.is_finite() {
+                    return Err(Error::Data(format!(
+                        "{origin}: line {line}, column {} ('{}'): {v:?} g is {a:?} m/s² (not finite)",
+                        j + 1,
+                        headers[j]
+                    )));
+                }
+                cols[j].push(a);
             }
         }
     }
@@ -154,7 +162,18 @@ pub fn parse_csv(text: &str, origin: &str, timing: &Timing, unit: AccelUnit) -> 
                     time[k] - time[k - 1]
                 )));
             }
-            1.0 / dt
+            let fs = 1.0 / dt;
+            if !(dt.is_finite() && fs.is_finite() && fs > 0.0) {
+                return Err(Error::Data(format!(
+                    "{origin}: column {} ('{}'): time runs from {:?} s to {:?} s in {} steps: a step of {dt:?} s is not a usable sampling interval",
+                    j + 1,
+                    headers[j],
+                    time[0],
+                    time[n - 1],
+                    n - 1
+                )));
+            }
+            fs
         }
         (None, None) => return Err(Error::InvalidRequest("give --time-column NAME or --fs HZ".into())),
     };

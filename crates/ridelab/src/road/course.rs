@@ -221,7 +221,14 @@ pub fn render(c: &CourseFile, origin: &str) -> Result<Profile, Error> {
     if !(tracks == 1 || tracks == 2) {
         return Err(bad("[course]".into(), format!("tracks = {tracks} must be 1 or 2")));
     }
-    let n = (info.length_m / info.spacing_m).round() as usize + 1;
+    // Bounded before anything is allocated: 1 km at 1 nm would be 10¹² points.
+    let n = crate::limits::profile_points(
+        (info.length_m / info.spacing_m).round() + 1.0,
+        &format!(
+            "{origin}: [course]: length {:?} m at spacing {:?} m",
+            info.length_m, info.spacing_m
+        ),
+    )?;
     let dx = info.spacing_m;
     let mut z = vec![vec![0.0; n]; tracks];
     let index = |x: f64| ((x / dx).round().max(0.0) as usize).min(n - 1);
@@ -235,9 +242,47 @@ pub fn render(c: &CourseFile, origin: &str) -> Result<Profile, Error> {
             ))
         }
     };
+    // Every item's contribution must stay finite (a wavelength of 1e-320 m, two heights of 1e308 m
+    // added): the error names the item rather than a point of the finished profile.
+    let finite = |what: &str, z: &[Vec<f64>]| {
+        for (t, zt) in z.iter().enumerate() {
+            if let Some(k) = zt.iter().position(|v| !v.is_finite()) {
+                return Err(bad(
+                    what.to_string(),
+                    format!(
+                        "gives the elevation {:?} m at {} m on the {} wheel path (not finite)",
+                        zt[k],
+                        k as f64 * dx,
+                        if t == 0 { "left" } else { "right" }
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    };
     for (i, r) in c.random.iter().enumerate() {
         let what = format!("random section {}", i + 1);
         range_ok(what.clone(), r.from_m, r.to_m)?;
+        if let Some(w) = r.waviness
+            && !(w.is_finite() && w > 0.0 && w <= MAX_WAVINESS)
+        {
+            // The two-path coherence costs about w/2 steps of a recurrence: 1e12 would not end.
+            return Err(bad(
+                what,
+                format!("waviness = {w:?} must be > 0 and ≤ {MAX_WAVINESS} (ISO 8608 roads have about 2)"),
+            ));
+        }
+        if let Some(b) = r.track_width_m
+            && !(b == 0.0 || (b.is_finite() && b >= MIN_TRACK_WIDTH_M))
+        {
+            // The coherence's Bessel function fails for a subnormal argument (1e-320 m).
+            return Err(bad(
+                what,
+                format!(
+                    "track_width_m = {b:?} must be 0 (one profile on both paths) or ≥ {MIN_TRACK_WIDTH_M} m and finite"
+                ),
+            ));
+        }
         let both = tracks == 2 && !r.same_on_both;
         let mut spec = match (&r.class, r.gd_n0_m3) {
             (Some(cl), None) => {
@@ -268,10 +313,14 @@ pub fn render(c: &CourseFile, origin: &str) -> Result<Profile, Error> {
                 *dst += v;
             }
         }
+        finite(&what, &z)?;
     }
     for (i, s) in c.noise.iter().enumerate() {
         let what = format!("noise section {}", i + 1);
         range_ok(what.clone(), s.from_m, s.to_m)?;
+        if !(s.rms_m.is_finite() && s.rms_m >= 0.0) {
+            return Err(bad(what, format!("rms_m = {:?} must be ≥ 0 and finite", s.rms_m)));
+        }
         let normal = Normal::new(0.0, s.rms_m).map_err(|e| bad(what.clone(), format!("rms_m {}: {e}", s.rms_m)))?;
         let mut rng = ChaCha8Rng::seed_from_u64(s.seed);
         for (t, zt) in z.iter_mut().enumerate() {
@@ -282,6 +331,7 @@ pub fn render(c: &CourseFile, origin: &str) -> Result<Profile, Error> {
                 *v += normal.sample(&mut rng);
             }
         }
+        finite(&what, &z)?;
     }
     for (i, e) in c.events.iter().enumerate() {
         let ev = e.kind.event();
@@ -300,6 +350,7 @@ pub fn render(c: &CourseFile, origin: &str) -> Result<Profile, Error> {
                 *v += ev.height_m(k as f64 * dx - e.at_m);
             }
         }
+        finite(&format!("event {}", i + 1), &z)?;
     }
     let mut it = z.into_iter();
     let left = it.next().unwrap_or_default();
@@ -307,7 +358,14 @@ pub fn render(c: &CourseFile, origin: &str) -> Result<Profile, Error> {
         Some(right) => Profile::pair(0.0, dx, left, right),
         None => Profile::single(0.0, dx, left),
     }
+    .map_err(|e| Error::Data(format!("{origin}: {e}")))
 }
+
+/// Largest waviness of a random section.
+pub const MAX_WAVINESS: f64 = 10.0;
+
+/// Smallest non-zero track width of a random section, m.
+pub const MIN_TRACK_WIDTH_M: f64 = 1e-3;
 
 fn applies(sel: PathSel, track: usize, tracks: usize) -> bool {
     match sel {

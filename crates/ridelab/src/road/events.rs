@@ -124,7 +124,13 @@ impl Event {
         };
         match *self {
             Event::HalfSine { height_m, length_m } => pos("height", height_m).and(pos("length", length_m)),
-            Event::Circular { radius_m } => pos("radius", radius_m),
+            Event::Circular { radius_m } => {
+                pos("radius", radius_m)?;
+                if !(2.0 * radius_m).is_finite() {
+                    return Err(format!("radius {radius_m:?} m: the bump's length 2R overflows"));
+                }
+                Ok(())
+            }
             Event::Trapezoid {
                 height_m,
                 base_m,
@@ -141,9 +147,17 @@ impl Event {
                 amplitude_m,
                 wavelength_m,
                 length_m,
-            } => pos("amplitude", amplitude_m)
-                .and(pos("wavelength", wavelength_m))
-                .and(pos("length", length_m)),
+            } => {
+                pos("amplitude", amplitude_m)?;
+                pos("wavelength", wavelength_m)?;
+                pos("length", length_m)?;
+                if !(2.0 * std::f64::consts::PI * (length_m / wavelength_m)).is_finite() {
+                    return Err(format!(
+                        "wavelength {wavelength_m:?} m is too short for the length {length_m:?} m (the phase overflows)"
+                    ));
+                }
+                Ok(())
+            }
             Event::Step { height_m } => {
                 if height_m.is_finite() && height_m != 0.0 {
                     Ok(())
@@ -152,8 +166,8 @@ impl Event {
                 }
             }
             Event::Ramp { height_m, length_m } => {
-                if height_m == 0.0 {
-                    return Err("ramp height must be non-zero".into());
+                if !(height_m.is_finite() && height_m != 0.0) {
+                    return Err(format!("ramp height {height_m} m must be finite and non-zero"));
                 }
                 pos("length", length_m)
             }
@@ -185,9 +199,10 @@ impl Event {
             Event::Step { height_m } => height_m,
             Event::Ramp { height_m, length_m } => height_m * (s_m / length_m).min(1.0),
             _ if s_m > self.length_m() => 0.0,
-            Event::HalfSine { height_m, length_m } => height_m * (PI * s_m / length_m).sin(),
-            Event::Pothole { depth_m, length_m } => -depth_m * (PI * s_m / length_m).sin(),
-            Event::Circular { radius_m } => (radius_m * radius_m - (s_m - radius_m).powi(2)).max(0.0).sqrt(),
+            Event::HalfSine { height_m, length_m } => height_m * (PI * (s_m / length_m)).sin(),
+            Event::Pothole { depth_m, length_m } => -depth_m * (PI * (s_m / length_m)).sin(),
+            // R² − (s − R)² = s·(2R − s), as a product of roots: R² overflows from R = 1.4e154.
+            Event::Circular { radius_m } => s_m.sqrt() * (2.0 * radius_m - s_m).max(0.0).sqrt(),
             Event::Trapezoid {
                 height_m,
                 base_m,
@@ -197,18 +212,18 @@ impl Event {
                 if ramp <= 0.0 {
                     height_m
                 } else if s_m < ramp {
-                    height_m * s_m / ramp
+                    height_m * (s_m / ramp)
                 } else if s_m <= ramp + top_m {
                     height_m
                 } else {
-                    height_m * (base_m - s_m) / ramp
+                    height_m * ((base_m - s_m) / ramp)
                 }
             }
             Event::Sinusoid {
                 amplitude_m,
                 wavelength_m,
                 ..
-            } => amplitude_m * (2.0 * PI * s_m / wavelength_m).sin(),
+            } => amplitude_m * (2.0 * PI * (s_m / wavelength_m)).sin(),
         }
     }
 }

@@ -56,11 +56,20 @@ impl ParamRange {
             if step <= 0.0 || hi < lo {
                 return Err(bad("a range needs LO ≤ HI and STEP > 0"));
             }
-            let n = ((hi - lo) / step + 1e-9).floor() as usize + 1;
-            if n > 1_000_000 {
-                return Err(bad(&format!("{n} values: more than 10⁶")));
+            // Counted in f64 before the cast: -1e308:1e308:1 would overflow a usize.
+            let n = ((hi - lo) / step + 1e-9).floor() + 1.0;
+            if n.is_nan() || n > 1e6 {
+                return Err(bad(&if n.is_finite() {
+                    format!("{n:.0} values: more than 10⁶")
+                } else {
+                    "more than 10⁶ values (HI − LO overflows)".to_string()
+                }));
             }
-            (0..n).map(|i| lo + i as f64 * step).collect()
+            let values: Vec<f64> = (0..n as usize).map(|i| lo + i as f64 * step).collect();
+            if values.iter().any(|v| !v.is_finite()) {
+                return Err(bad("a value of the range overflows"));
+            }
+            values
         } else {
             spec.split(',').map(num).collect::<Result<Vec<_>, _>>()?
         };
