@@ -483,12 +483,25 @@ pub fn sampling_warnings(
     dt_s: f64,
 ) -> Result<Vec<String>, Error> {
     let mut warnings = Vec::new();
-    let modes = crate::dynamics::modal_analysis(asm, ss)?;
-    let fastest = modes
-        .modes
-        .iter()
-        .filter_map(|m| m.damped_hz.map(|f| (f, m)))
-        .max_by(|a, b| a.0.total_cmp(&b.0));
+    // The eigenvalues alone (no vectors) on every ride; the modes, to name the one that is too
+    // fast, only when there is one.
+    let fastest_hz =
+        ss.a.complex_eigenvalues()
+            .iter()
+            .map(|l| l.im.abs() / std::f64::consts::TAU)
+            .fold(0.0, f64::max);
+    let too_fast = fastest_hz * dt_s * MIN_STEPS_PER_PERIOD > 1.0;
+    let modes = if too_fast {
+        Some(crate::dynamics::modal_analysis(asm, ss)?)
+    } else {
+        None
+    };
+    let fastest = modes.as_ref().and_then(|m| {
+        m.modes
+            .iter()
+            .filter_map(|m| m.damped_hz.map(|f| (f, m)))
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+    });
     if let Some((f_hz, mode)) = fastest {
         let nyquist_hz = 0.5 / dt_s;
         let good_dt_ms = 1e3 / (MIN_STEPS_PER_PERIOD * f_hz);
