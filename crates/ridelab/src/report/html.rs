@@ -1,13 +1,16 @@
 //! The ride report: one self-contained HTML file (inline SVG, inline CSS, no network) with the
 //! road profile and its PSD against the ISO 8608 class bounds, the seat accelerations along the
 //! road, the weighted-acceleration PSDs, the seat transfer functions, comfort against speed over
-//! the ISO 2631-1 Annex C bands, and the result tables.
+//! the ISO 2631-1 Annex C bands, and then the result tables; a table of more than
+//! [`COLLAPSE_ROWS`] rows (the per-segment table of a long road) is collapsed in a `<details>`
+//! element whose summary gives its row count. Runs keep one style throughout: a colour family
+//! per speed, a shade and dash pattern per contact model.
 //!
 //! A short inline script checks on load that every figure rendered (non-zero size) and records the
 //! count and any script error on `<body data-plots-rendered=… data-errors=…>`, for the headless
 //! browser test (`tests/browser/report.sh`).
 
-use super::plot::{Panel, Series, decimate, svg};
+use super::plot::{Dash, LineStyle, Panel, Series, decimate, svg};
 use crate::error::Error;
 use crate::ride::ProfileRide;
 use crate::road::Profile;
@@ -46,6 +49,34 @@ pub fn escape(s: &str) -> String {
 
 fn run_label(r: &ProfileRide) -> String {
     format!("{} km/h, {}", r.speed_kmh, r.contact.name())
+}
+
+/// Tables longer than this are collapsed in a `<details>` element.
+pub const COLLAPSE_ROWS: usize = 20;
+
+/// One style per run, systematic over speed × contact model: a colour family per speed and a
+/// shade and dash pattern per contact model ([`LineStyle::grid`]); automatic styles when there
+/// are more speeds or contact models than that encodes.
+fn run_styles(runs: &[ReportRun]) -> Vec<LineStyle> {
+    let mut speeds: Vec<f64> = Vec::new();
+    let mut contacts: Vec<&str> = Vec::new();
+    for run in runs {
+        if !speeds.contains(&run.ride.speed_kmh) {
+            speeds.push(run.ride.speed_kmh);
+        }
+        if !contacts.contains(&run.ride.contact.name()) {
+            contacts.push(run.ride.contact.name());
+        }
+    }
+    let grid: Option<Vec<LineStyle>> = runs
+        .iter()
+        .map(|run| {
+            let si = speeds.iter().position(|s| *s == run.ride.speed_kmh)?;
+            let ci = contacts.iter().position(|c| *c == run.ride.contact.name())?;
+            LineStyle::grid(si, ci)
+        })
+        .collect();
+    grid.unwrap_or_else(|| (0..runs.len()).map(LineStyle::auto).collect())
 }
 
 /// Builds the report.
@@ -108,13 +139,15 @@ pub fn ride_report(r: &RideReport) -> Result<String, Error> {
         .map(|run| run.ride.seats.iter().map(|s| s.name.clone()).collect())
         .unwrap_or_default();
     let output_index = |name: &str| r.vehicle.outputs.iter().position(|o| o.name == name);
+    let styles = run_styles(r.runs);
     let mut history = Vec::new();
     let mut spectra = Vec::new();
     for (si, seat) in seat_names.iter().enumerate() {
         let Some(oi) = output_index(seat) else { continue };
         let mut h = Vec::new();
         let mut sp = Vec::new();
-        for run in r.runs {
+        let mut st = Vec::new();
+        for (run, style) in r.runs.iter().zip(&styles) {
             let Some(y) = run.series.get(oi) else { continue };
             let Some(result) = run.ride.seats.get(si) else { continue };
             let step = run.ride.speed_kmh / 3.6 * run.ride.dt_s;
@@ -137,12 +170,14 @@ pub fn ride_report(r: &RideReport) -> Result<String, Error> {
                 x: keep.iter().map(|&k| f[k]).collect(),
                 y: keep.iter().map(|&k| g[k]).collect(),
             });
+            st.push(*style);
         }
         history.push(Panel {
             title: format!("{seat}: acceleration along the road (middle of the wheel base)"),
             x_label: "distance [m]".into(),
             y_label: "acceleration [m/s²]".into(),
             series: h,
+            styles: st.clone(),
             ..Panel::default()
         });
         spectra.push(Panel {
@@ -152,6 +187,7 @@ pub fn ride_report(r: &RideReport) -> Result<String, Error> {
             log_x: true,
             log_y: true,
             series: sp,
+            styles: st,
             ..Panel::default()
         });
     }
@@ -197,8 +233,12 @@ pub fn ride_report(r: &RideReport) -> Result<String, Error> {
     if !tf.is_empty() {
         add("Transfer functions from each wheel's road input", &tf, 340)?;
     }
-    let mut contacts: Vec<&'static str> = r.runs.iter().map(|run| run.ride.contact.name()).collect();
-    contacts.dedup();
+    let mut contacts: Vec<&'static str> = Vec::new();
+    for run in r.runs {
+        if !contacts.contains(&run.ride.contact.name()) {
+            contacts.push(run.ride.contact.name());
+        }
+    }
     let mut vs_speed = Vec::new();
     for (si, seat) in seat_names.iter().enumerate() {
         let series = contacts
@@ -222,6 +262,13 @@ pub fn ride_report(r: &RideReport) -> Result<String, Error> {
             x_label: "speed [km/h]".into(),
             y_label: "a_w [m/s²]".into(),
             series,
+            // The dash pattern of each contact model as in the figures above.
+            styles: (0..contacts.len())
+                .map(|ci| LineStyle {
+                    colour: super::plot::PALETTE[(ci + 3) % super::plot::PALETTE.len()],
+                    dash: Dash::ALL[ci % Dash::ALL.len()],
+                })
+                .collect(),
             bands: crate::comfort::assess::COMFORT_BANDS
                 .iter()
                 .map(|(lo, hi, l)| (*lo, *hi, l.to_string()))
@@ -233,6 +280,21 @@ pub fn ride_report(r: &RideReport) -> Result<String, Error> {
         add("Comfort against speed", &vs_speed, 340)?;
     }
     Ok(page(r, &figures))
+}
+
+/// A heading and its table; a table of more than [`COLLAPSE_ROWS`] rows inside a collapsed
+/// `<details>` whose summary says how many rows it has.
+fn section(title: &str, head: &[&str], rows: &[Vec<String>]) -> String {
+    let t = table(head, rows);
+    if rows.len() > COLLAPSE_ROWS {
+        format!(
+            "\n<h2>{}</h2>\n<details><summary>{} rows (select to show)</summary>\n{t}\n</details>\n",
+            escape(title),
+            rows.len()
+        )
+    } else {
+        format!("\n<h2>{}</h2>\n{t}\n", escape(title))
+    }
 }
 
 fn table(head: &[&str], rows: &[Vec<String>]) -> String {
@@ -343,7 +405,7 @@ body{{font-family:sans-serif;margin:2em auto;max-width:1040px;color:#222}}\
 table{{border-collapse:collapse;margin:0.5em 0 1.5em;font-size:0.85em}}\
 th,td{{border:1px solid #bbb;padding:2px 6px;text-align:right}}th{{background:#eee}}\
 td:nth-child(-n+2){{text-align:left}}figure{{margin:1em 0}}figcaption{{font-weight:bold;margin-bottom:0.3em}}\
-svg{{max-width:100%;height:auto}}</style></head>\n<body data-plots-rendered=\"pending\" data-errors=\"0\">\n",
+svg{{max-width:100%;height:auto}}details{{margin:0.5em 0 1.5em}}summary{{cursor:pointer;color:#333}}</style></head>\n<body data-plots-rendered=\"pending\" data-errors=\"0\">\n",
         escape(&title)
     );
     let _ = write!(
@@ -366,8 +428,17 @@ is reported, not modelled (linear model).</p>\n",
             overall.mri_m_per_km
         );
     }
-    html += "<h2>Seats</h2>\n";
-    html += &table(
+    // The figures first, then the tables.
+    for (caption, svg) in figures {
+        let _ = write!(
+            html,
+            "\n<figure class=\"plot\"><figcaption>{}</figcaption>\n{}\n</figure>\n",
+            escape(caption),
+            svg
+        );
+    }
+    html += &section(
+        "Seats",
         &[
             "run",
             "seat",
@@ -380,8 +451,8 @@ is reported, not modelled (linear model).</p>\n",
         ],
         &seats,
     );
-    html += "\n<h2>Tyres</h2>\n";
-    html += &table(
+    html += &section(
+        "Tyres",
         &[
             "run",
             "wheel",
@@ -393,15 +464,18 @@ is reported, not modelled (linear model).</p>\n",
         &tyres,
     );
     if axles.iter().any(|a| a[1].contains('+')) {
-        html += "\n<h2>Axles</h2>\n";
-        html += &table(
+        html += &section(
+            "Axles",
             &["run", "axle", "static [N]", "σ_F [N]", "dynamic load coefficient"],
             &axles,
         );
     }
     if !working.is_empty() {
-        html += "\n<h2>Suspension working space</h2>\n";
-        html += &table(&["run", "deflection", "max [mm]", "min [mm]", "travel [mm]"], &working);
+        html += &section(
+            "Suspension working space",
+            &["run", "deflection", "max [mm]", "min [mm]", "travel [mm]"],
+            &working,
+        );
     }
     if !segments.is_empty() {
         let first = &r.runs[0].ride;
@@ -414,19 +488,9 @@ is reported, not modelled (linear model).</p>\n",
         head.extend(first.seats.iter().map(|s| format!("{} a_w [m/s²]", s.name)));
         head.extend(first.tyres.iter().map(|t| format!("{} σ_F [N]", t.wheel)));
         let head: Vec<&str> = head.iter().map(String::as_str).collect();
-        html += "\n<h2>Segments</h2>\n";
-        html += &table(&head, &segments);
+        html += &section("Segments", &head, &segments);
     }
-    for (caption, svg) in figures {
-        let _ = write!(
-            html,
-            "\n<figure class=\"plot\"><figcaption>{}</figcaption>\n{}\n</figure>\n",
-            escape(caption),
-            svg
-        );
-    }
-    html += "\n<h2>Every output</h2>\n";
-    html += &table(&["run", "output", "unit", "r.m.s.", "peak"], &outputs);
+    html += &section("Every output", &["run", "output", "unit", "r.m.s.", "peak"], &outputs);
     html += "\n<script>\nwindow.addEventListener('error',function(){var b=document.body;b.dataset.errors=String(Number(b.dataset.errors)+1);});\n\
 window.addEventListener('load',function(){var n=0;document.querySelectorAll('figure.plot svg').forEach(function(s){var r=s.getBoundingClientRect();if(r.width>0&&r.height>0&&s.querySelector('polyline,path,line')){n++;}});document.body.dataset.plotsRendered=String(n);document.body.dataset.plotsExpected=String(document.querySelectorAll('figure.plot').length);});\n</script>\n</body></html>\n";
     html
