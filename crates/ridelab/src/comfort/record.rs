@@ -62,6 +62,8 @@ pub fn read_csv(path: &str, timing: &Timing, unit: AccelUnit) -> Result<Record, 
 
 /// Parses CSV text (see [`read_csv`]); `origin` names it in messages.
 pub fn parse_csv(text: &str, origin: &str, timing: &Timing, unit: AccelUnit) -> Result<Record, Error> {
+    // A UTF-8 byte-order mark (spreadsheets' "CSV UTF-8") would become part of the first name.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut rdr = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .flexible(false)
@@ -82,6 +84,13 @@ pub fn parse_csv(text: &str, origin: &str, timing: &Timing, unit: AccelUnit) -> 
         Timing::SamplingRate(fs) => {
             if !(fs.is_finite() && *fs > 0.0) {
                 return Err(Error::InvalidRequest(format!("--fs {fs} must be > 0")));
+            }
+            // A time column would be evaluated as an acceleration channel.
+            if let Some(t) = headers.iter().find(|h| is_time_name(h)) {
+                return Err(Error::InvalidRequest(format!(
+                    "{origin}: line 1: column '{t}' is a time column, which --fs would evaluate as a channel; \
+                     drop --fs (the rate comes from the time column) or rename the column"
+                )));
             }
             None
         }

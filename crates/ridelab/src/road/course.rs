@@ -361,11 +361,8 @@ pub fn render(c: &CourseFile, origin: &str) -> Result<Profile, Error> {
     .map_err(|e| Error::Data(format!("{origin}: {e}")))
 }
 
-/// Largest waviness of a random section.
-pub const MAX_WAVINESS: f64 = 10.0;
-
-/// Smallest non-zero track width of a random section, m.
-pub const MIN_TRACK_WIDTH_M: f64 = 1e-3;
+/// The bounds of a random section's waviness and track width are the synthesis's own.
+pub use super::synth::{MAX_WAVINESS, MIN_TRACK_WIDTH_M};
 
 fn applies(sel: PathSel, track: usize, tracks: usize) -> bool {
     match sel {

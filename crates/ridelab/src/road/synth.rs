@@ -113,14 +113,31 @@ pub struct SynthReport {
     pub components: usize,
 }
 
+/// Largest waviness accepted: ISO 8608 roads have about 2, measured roads 1.5–3.5; the coherence
+/// model's Bessel function takes time in proportion to it.
+pub const MAX_WAVINESS: f64 = 10.0;
+
+/// Smallest non-zero track width accepted, m (below it the coherence's Bessel function
+/// underflows).
+pub const MIN_TRACK_WIDTH_M: f64 = 1e-3;
+
 /// Generates a road.
 pub fn generate(spec: &RoadSpec) -> Result<(Profile, SynthReport), Error> {
     let bad = |m: String| Err(Error::InvalidRequest(m));
     if !(spec.gd_n0_m3.is_finite() && spec.gd_n0_m3 > 0.0) {
         return bad(format!("Gd(n0) {} m³ must be > 0", spec.gd_n0_m3));
     }
-    if !(spec.waviness.is_finite() && spec.waviness > 0.0) {
-        return bad(format!("waviness {} must be > 0", spec.waviness));
+    if !(spec.waviness > 0.0 && spec.waviness <= MAX_WAVINESS) {
+        return bad(format!(
+            "waviness {} must be > 0 and ≤ {MAX_WAVINESS} (ISO 8608 roads have about 2)",
+            spec.waviness
+        ));
+    }
+    if !(spec.track_width_m == 0.0 || (spec.track_width_m >= MIN_TRACK_WIDTH_M && spec.track_width_m.is_finite())) {
+        return bad(format!(
+            "track width {} m must be 0 (one profile on both paths) or ≥ {MIN_TRACK_WIDTH_M} m and finite",
+            spec.track_width_m
+        ));
     }
     if !(spec.spacing_m.is_finite()
         && spec.spacing_m > 0.0
