@@ -22,6 +22,15 @@ macro_rules! outln {
     };
 }
 
+/// `eprintln!` that cannot panic: a note, warning or error that cannot be written (standard error
+/// full or closed) is dropped, there being nowhere left to report it; the exit code still tells.
+macro_rules! errln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr().lock(), $($arg)*);
+    }};
+}
+
 /// Set when a file output (`-o -`, `--report -`, `--plot -`) takes standard output.
 static STDOUT_TAKEN: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
@@ -434,7 +443,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            errln!("error: {e}");
             if e.downcast_ref::<JobsFailed>().is_some() {
                 return ExitCode::from(EXIT_JOBS_FAILED);
             }

@@ -706,3 +706,217 @@ fn option_values_are_parsed_strictly_and_errors_name_the_option() {
         &["'time'", "drop --fs"],
     );
 }
+
+// A second campaign (603 cases against the fixed binary) found these; each is pinned here.
+
+#[test]
+fn header_units_in_words_and_per_column_units_are_honoured() {
+    let dir = temp_dir("unit-words");
+    let pts = profile_points(&dir);
+    let metres = write_profile(&dir, "m.csv", "distance_m,elevation_m", pts.iter().copied());
+    let reference = overall_iri(&dir, &[&metres]);
+    let words = write_profile(
+        &dir,
+        "words.csv",
+        "Distance (feet),Elevation (inches)",
+        pts.iter().map(|(d, z)| (d / 0.3048, z / 0.0254)),
+    );
+    let iri = overall_iri(&dir, &[&words]);
+    assert!((iri - reference).abs() < 1e-9 * reference, "{iri} vs {reference}");
+    // A bracketed unit the reader does not know is refused, not read as metres.
+    write_profile(&dir, "furlong.csv", "distance (furlong),elevation", pts.iter().copied());
+    fails(
+        &dir,
+        &["road", "iri", "furlong.csv"],
+        2,
+        &["'furlong'", "not a length unit"],
+    );
+    // An option that contradicts the header is refused.
+    fails(
+        &dir,
+        &["road", "iri", &metres, "--units", "mm"],
+        2,
+        &["--units mm contradicts", "elevation_m"],
+    );
+    // Each wheel path in its own unit; R/L named by whole words, in any order.
+    let mut s = String::from("Distance [m],Elevation R [mm],Elevation L [m]\n");
+    for (d, z) in &pts {
+        s += &format!("{d},{},{z}\n", 1000.0 * 0.5 * z);
+    }
+    std::fs::write(dir.join("rl.csv"), s).unwrap();
+    let v = json(
+        &dir,
+        &["road", "iri", "rl.csv", "--segment", "1000", "--format", "json"],
+    );
+    let left = v["overall"]["iri_left_m_per_km"].as_f64().unwrap();
+    let right = v["overall"]["iri_right_m_per_km"].as_f64().unwrap();
+    assert!(
+        (left - reference).abs() < 1e-9 * reference,
+        "left {left} vs {reference}"
+    );
+    assert!((right - 0.5 * reference).abs() < 1e-6 * reference, "right {right}");
+}
+
+#[test]
+fn erd_channels_are_found_by_whole_labels() {
+    let dir = temp_dir("erd-labels");
+    let pts = profile_points(&dir);
+    let mut s = format!(
+        "ERDFILEV2.00\n3, {}, 1, 1, 1, 0.25, 0, 0, 0\nUNITS   m\nLABELS  Lane_Center Left Right\nEND\n",
+        pts.len()
+    );
+    for (_, z) in &pts {
+        s += &format!("0.0 {z} {}\n", 2.0 * z);
+    }
+    std::fs::write(dir.join("lanes.erd"), s).unwrap();
+    let metres = write_profile(&dir, "m.csv", "distance_m,elevation_m", pts.iter().copied());
+    let reference = overall_iri(&dir, &[&metres]);
+    let v = json(
+        &dir,
+        &["road", "iri", "lanes.erd", "--segment", "1000", "--format", "json"],
+    );
+    let left = v["overall"]["iri_left_m_per_km"].as_f64().unwrap();
+    assert!(
+        (left - reference).abs() < 1e-9 * reference,
+        "the Left channel, not Lane_Center: {left}"
+    );
+}
+
+#[test]
+fn a_steady_offset_is_removed_and_said_and_a_headerless_record_is_refused() {
+    let dir = temp_dir("offset");
+    let record = |offset: f64| {
+        let mut s = String::from("time,seat_z\n");
+        for i in 0..5000 {
+            let t = i as f64 / 250.0;
+            s += &format!("{t},{}\n", offset + (std::f64::consts::TAU * 4.0 * t).sin());
+        }
+        s
+    };
+    std::fs::write(dir.join("plain.csv"), record(0.0)).unwrap();
+    std::fs::write(dir.join("gravity.csv"), record(9.80665)).unwrap();
+    let a = json(&dir, &["comfort", "plain.csv", "--format", "json"]);
+    let out = ridelab(&dir, &["comfort", "gravity.csv", "--format", "json"]);
+    assert!(out.status.success());
+    assert!(stderr(&out).contains("steady offset of 9.8"), "{}", stderr(&out));
+    let b: Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in ["aw_m_s2", "vdv_m_s175", "mtvv_m_s2"] {
+        let (x, y) = (
+            a["channels"][0][key].as_f64().unwrap(),
+            b["channels"][0][key].as_f64().unwrap(),
+        );
+        assert!((x - y).abs() < 1e-3 * x, "{key}: {x} without the offset, {y} with it");
+    }
+    let mut s = String::new();
+    for i in 0..500 {
+        s += &format!("{},{}\n", i as f64 / 250.0, (i as f64 * 0.1).sin());
+    }
+    std::fs::write(dir.join("noheader.csv"), s).unwrap();
+    fails(&dir, &["comfort", "noheader.csv", "--fs", "250"], 2, &["header row"]);
+    fails(
+        &dir,
+        &["comfort", "plain.csv", "--duration", "1e308h"],
+        2,
+        &["at most 24h"],
+    );
+    fails(
+        &dir,
+        &["weighting", "wk", "--fs", "1"],
+        2,
+        &["above the Nyquist frequency"],
+    );
+}
+
+#[test]
+fn repeated_parameters_folder_outputs_and_empty_paths_are_refused() {
+    let dir = temp_dir("repeats");
+    let sweep = ["sweep", "half-car-scooter", "--bump", "circular:0.12", "--speed", "36"];
+    fails(
+        &dir,
+        &[&sweep[..], &["--param", "front_k=1000,2000", "--param", "front_k=3000"]].concat(),
+        2,
+        &["'front_k' is given twice"],
+    );
+    let ride = ["ride", "golden-car", "--road", "class:C,length=200", "--speed", "80"];
+    fails(
+        &dir,
+        &[&ride[..], &["--out", "-"]].concat(),
+        2,
+        &["--out '-'", "name a folder"],
+    );
+    fails(&dir, &[&ride[..], &["--out", ""]].concat(), 2, &["name a folder"]);
+    fails(
+        &dir,
+        &[&ride[..], &["--report", ""]].concat(),
+        2,
+        &["output path is empty"],
+    );
+    assert!(!dir.join("-").exists() && !dir.join("ridelab-outputs.json").exists());
+    fails_env(
+        &dir,
+        &ride,
+        &[("RIDELAB_MAX_MEMORY_GB", "abc")],
+        2,
+        &["RIDELAB_MAX_MEMORY_GB='abc'"],
+    );
+}
+
+#[test]
+fn edge_roads_are_driven_or_refused_as_they_should_be() {
+    let dir = temp_dir("edges");
+    // A step has no length: it is driven, not refused for falling between steps.
+    json(
+        &dir,
+        &[
+            "ride",
+            "golden-car",
+            "--bump",
+            "step:0.01",
+            "--speed",
+            "50",
+            "--format",
+            "json",
+        ],
+    );
+    // A one-track road under a two-track car: driven, with a warning that there is no roll input.
+    let pts = profile_points(&dir);
+    let one = write_profile(&dir, "one.csv", "distance_m,elevation_m", pts.iter().copied());
+    let out = ridelab(
+        &dir,
+        &["ride", "full-car-8dof-sapienza", "--road", &one, "--speed", "60"],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stderr(&out).contains("no roll input"), "{}", stderr(&out));
+    // A flat road has no ISO 8608 class (it read as class H).
+    write_profile(
+        &dir,
+        "flat.csv",
+        "distance_m,elevation_m",
+        pts.iter().map(|(d, _)| (*d, 0.0)),
+    );
+    fails(
+        &dir,
+        &["road", "psd", "flat.csv"],
+        2,
+        &["no roughness", "no ISO 8608 fit"],
+    );
+    // --resample on a regular file resamples it.
+    let v = json(&dir, &["road", "info", &one, "--resample", "0.05", "--format", "json"]);
+    assert_eq!(v["resampled"], true);
+    assert!((v["spacing_m"].as_f64().unwrap() - 0.05).abs() < 1e-12);
+}
+
+#[cfg(unix)]
+#[test]
+fn a_full_standard_error_ends_with_the_exit_code_not_a_panic() {
+    if !Path::new("/dev/full").exists() {
+        return;
+    }
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_ridelab"))
+        .args(["road", "iri", "no-such-file.csv"])
+        .stderr(Stdio::from(full))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}

@@ -20,19 +20,25 @@ pub const DEFAULT_MAX_MEMORY_BYTES: f64 = 8e9;
 /// Default bound on the jobs of one batch.
 pub const DEFAULT_MAX_JOBS: f64 = 1e7;
 
-fn from_env(var: &str, default: f64) -> f64 {
-    std::env::var(var)
-        .ok()
-        .and_then(|v| v.trim().parse::<f64>().ok())
-        .filter(|v| v.is_finite() && *v > 0.0)
-        .unwrap_or(default)
+/// The bound set by `var`, or `default` when it is not set; a value that is no number > 0 is an
+/// error rather than the default.
+fn from_env(var: &str, default: f64) -> Result<f64, Error> {
+    match std::env::var(var) {
+        Err(_) => Ok(default),
+        Ok(v) => v
+            .trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite() && *x > 0.0)
+            .ok_or_else(|| Error::InvalidRequest(format!("{var}='{v}': give a number > 0"))),
+    }
 }
 
 /// Checks that `points` (possibly fractional or huge: computed as a length over a spacing, or read
 /// from a file header) is within the bound on profile points; returns it as a count. `what`
 /// names the request in the message, e.g. "--resample 1e-9 over 1000 m".
 pub fn profile_points(points: f64, what: &str) -> Result<usize, Error> {
-    let max = from_env("RIDELAB_MAX_POINTS", DEFAULT_MAX_POINTS);
+    let max = from_env("RIDELAB_MAX_POINTS", DEFAULT_MAX_POINTS)?;
     if !points.is_finite() || points > max {
         return Err(Error::InvalidRequest(format!(
             "{what}: {} points per wheel path, more than the limit of {max:.0} ({:.1} GB per wheel path); \
@@ -46,7 +52,7 @@ pub fn profile_points(points: f64, what: &str) -> Result<usize, Error> {
 
 /// Checks the memory a ride estimates it will hold, bytes.
 pub fn ride_memory(bytes: f64, what: &str) -> Result<(), Error> {
-    let max = from_env("RIDELAB_MAX_MEMORY_GB", DEFAULT_MAX_MEMORY_BYTES * 1e-9) * 1e9;
+    let max = from_env("RIDELAB_MAX_MEMORY_GB", DEFAULT_MAX_MEMORY_BYTES * 1e-9)? * 1e9;
     if !bytes.is_finite() || bytes > max {
         return Err(Error::InvalidRequest(format!(
             "{what}: needs about {:.1} GB, more than the limit of {:.1} GB; use a higher speed, a shorter road \
@@ -61,7 +67,7 @@ pub fn ride_memory(bytes: f64, what: &str) -> Result<(), Error> {
 
 /// Checks the number of jobs of a batch.
 pub fn batch_jobs(jobs: f64, what: &str) -> Result<usize, Error> {
-    let max = from_env("RIDELAB_MAX_JOBS", DEFAULT_MAX_JOBS);
+    let max = from_env("RIDELAB_MAX_JOBS", DEFAULT_MAX_JOBS)?;
     if !jobs.is_finite() || jobs > max {
         return Err(Error::InvalidRequest(format!(
             "{what}: {} jobs, more than the limit of {max:.0}; split the batch or raise the limit with RIDELAB_MAX_JOBS",

@@ -309,7 +309,17 @@ pub fn ride(
     }
     let asm = vehicle.assemble()?;
     let ss = StateSpace::from_assembly(&asm);
-    let warnings = sampling_warnings(&asm, &ss, profile.spacing_m, speed_kmh, dt_s)?;
+    let mut warnings = sampling_warnings(&asm, &ss, profile.spacing_m, speed_kmh, dt_s)?;
+    let sides = |p: crate::vehicle::format::WheelPath| vehicle.wheels.iter().any(|w| w.path == p);
+    if profile.right_m.is_none()
+        && sides(crate::vehicle::format::WheelPath::Left)
+        && sides(crate::vehicle::format::WheelPath::Right)
+    {
+        warnings.push(
+            "the road has one wheel path: both sides of the vehicle get the same profile, so there is no roll input"
+                .to_string(),
+        );
+    }
     // Each wheel's input: its wheel path through the contact model, dimensioned for its tyre.
     let tyre_context = |wi: usize| crate::road::contact::TyreContext {
         unloaded_radius_m: vehicle.wheels[wi].unloaded_radius_m,
@@ -454,7 +464,7 @@ fn check_finite(vehicle: &Vehicle, summary: &Summary) -> Result<(), Error> {
         let stats = [summary.rms(i), summary.min[i], summary.max[i], summary.mean(i)];
         if stats.iter().any(|x| !x.is_finite()) {
             return Err(Error::Numerical(format!(
-                "output '{}' is not finite (r.m.s. {}, range {} to {}): the road or the model's values overflow                  the arithmetic; check their units and magnitudes",
+                "output '{}' is not finite (r.m.s. {}, range {} to {}): the road or the model's values overflow the arithmetic; check their units and magnitudes",
                 o.name,
                 summary.rms(i),
                 summary.min[i],
@@ -507,7 +517,7 @@ pub fn sampling_warnings(
         let good_dt_ms = 1e3 / (MIN_STEPS_PER_PERIOD * f_hz);
         if f_hz >= nyquist_hz {
             return Err(Error::InvalidRequest(format!(
-                "the mode at {f_hz:.4} Hz ({}) is above the Nyquist frequency {nyquist_hz:.4} Hz of the {} ms step:                  its response would be aliased into every output; use --dt-ms {} or less (or check the stiffness                  and mass values that make it)",
+                "the mode at {f_hz:.4} Hz ({}) is above the Nyquist frequency {nyquist_hz:.4} Hz of the {} ms step: its response would be aliased into every output; use --dt-ms {} or less (or check the stiffness and mass values that make it)",
                 mode.dominant_dof,
                 dt_s * 1e3,
                 shown_ms(good_dt_ms)
@@ -515,7 +525,7 @@ pub fn sampling_warnings(
         }
         if f_hz * dt_s * MIN_STEPS_PER_PERIOD > 1.0 {
             warnings.push(format!(
-                "the mode at {f_hz:.2} Hz ({}) has only {:.1} steps per period at {} ms: peaks are under-read;                  --dt-ms {} gives {MIN_STEPS_PER_PERIOD}",
+                "the mode at {f_hz:.2} Hz ({}) has only {:.1} steps per period at {} ms: peaks are under-read; --dt-ms {} gives {MIN_STEPS_PER_PERIOD}",
                 mode.dominant_dof,
                 1.0 / (f_hz * dt_s),
                 dt_s * 1e3,
@@ -526,7 +536,7 @@ pub fn sampling_warnings(
     let step_m = speed_kmh / 3.6 * dt_s;
     if step_m > 2.0 * road_spacing_m {
         warnings.push(format!(
-            "each {} ms step travels {step_m:.4} m at {speed_kmh} km/h, {:.1} road points of {} m: road features              shorter than {:.4} m are sampled, not followed; --dt-ms {} follows every point",
+            "each {} ms step travels {step_m:.4} m at {speed_kmh} km/h, {:.1} road points of {} m: road features shorter than {:.4} m are sampled, not followed; --dt-ms {} follows every point",
             dt_s * 1e3,
             step_m / road_spacing_m,
             road_spacing_m,
@@ -546,19 +556,23 @@ pub const GOOD_EVENT_STEPS: f64 = 10.0;
 /// fewer than [`MIN_EVENT_STEPS`] steps (a 0.2 m pothole at 100 km/h with a 10 ms step falls
 /// between two steps and reads as a smooth road), a warning below [`GOOD_EVENT_STEPS`].
 pub fn check_event_steps(event_length_m: f64, speed_kmh: f64, dt_s: f64) -> Result<Option<String>, Error> {
+    // A step has no length: its edge is resolved by the road's spacing, not by the time step.
+    if event_length_m <= 0.0 {
+        return Ok(None);
+    }
     let step_m = speed_kmh / 3.6 * dt_s;
     let steps = event_length_m / step_m;
     let good_dt_ms = event_length_m / GOOD_EVENT_STEPS / (speed_kmh / 3.6) * 1e3;
     if steps < MIN_EVENT_STEPS {
         return Err(Error::InvalidRequest(format!(
-            "at {speed_kmh} km/h a {} ms step travels {step_m:.4} m: the {event_length_m} m event is crossed in              {steps:.2} steps and would fall between them; use --dt-ms {} or less",
+            "at {speed_kmh} km/h a {} ms step travels {step_m:.4} m: the {event_length_m} m event is crossed in {steps:.2} steps and would fall between them; use --dt-ms {} or less",
             dt_s * 1e3,
             shown_ms(good_dt_ms)
         )));
     }
     Ok((steps < GOOD_EVENT_STEPS).then(|| {
         format!(
-            "at {speed_kmh} km/h the {event_length_m} m event is crossed in {steps:.1} steps of {} ms: its shape is              followed coarsely; --dt-ms {} gives {GOOD_EVENT_STEPS}",
+            "at {speed_kmh} km/h the {event_length_m} m event is crossed in {steps:.1} steps of {} ms: its shape is followed coarsely; --dt-ms {} gives {GOOD_EVENT_STEPS}",
             dt_s * 1e3,
             shown_ms(good_dt_ms)
         )
@@ -567,7 +581,8 @@ pub fn check_event_steps(event_length_m: f64, speed_kmh: f64, dt_s: f64) -> Resu
 
 /// A time step in ms with three significant digits.
 fn shown_ms(ms: f64) -> String {
-    format!("{}", format!("{ms:.3e}").parse::<f64>().unwrap_or(ms))
+    // `Debug`: an exponent for tiny values (a step for 1e6 km/h), plain digits otherwise.
+    format!("{:?}", format!("{ms:.3e}").parse::<f64>().unwrap_or(ms))
 }
 
 /// The road of a single-event ride as a profile for [`profile_ride`]: the event on both wheel

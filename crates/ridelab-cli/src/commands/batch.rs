@@ -57,14 +57,14 @@ pub fn batch(a: &BatchArgs) -> anyhow::Result<()> {
         progress.set_length(total as u64);
         progress.set_position(done as u64);
     };
-    let s = run_batch(&m, &base, std::path::Path::new(out), &report)?;
+    let s = run_batch(&m, &base, super::output_folder("--out", out)?, &report)?;
     progress.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     for (job, w) in &s.warnings {
-        eprintln!("warning: {job}: {w}");
+        errln!("warning: {job}: {w}");
     }
     for (job, e) in &s.failed {
-        eprintln!("failed: {job}: {e}");
+        errln!("failed: {job}: {e}");
     }
     let written: Vec<String> = s.written.iter().map(|p| p.display().to_string()).collect();
     match format {

@@ -54,6 +54,7 @@ pub fn calibrate(a: &CalibrateArgs) -> anyhow::Result<()> {
     }
     let doc = vehicle::load(a.vehicle)?;
     let bounds: Vec<Bound> = a.params.iter().map(|p| Bound::parse(p)).collect::<Result<_, _>>()?;
+    ridelab::study::check_distinct(bounds.iter().map(|b| b.name.as_str()))?;
     let mut meas = ridelab::study::calibrate::read_measurements(measured_path)?;
     if let Some(range) = a.speed_range {
         let bad = || Error::InvalidRequest(format!("--speed-range '{range}': use LO:HI in km/h, LO ≤ HI"));
@@ -145,6 +146,7 @@ fn calibrate_signals(a: &CalibrateArgs, path: &str) -> anyhow::Result<()> {
     check_speeds(&[speed])?;
     let doc = vehicle::load(a.vehicle)?;
     let bounds: Vec<Bound> = a.params.iter().map(|p| Bound::parse(p)).collect::<Result<_, _>>()?;
+    ridelab::study::check_distinct(bounds.iter().map(|b| b.name.as_str()))?;
     let record = read_csv(path, &Timing::Detect, AccelUnit::MetresPerSecond2)?;
     let contact = Contact::parse(a.contact)?;
     let road = RoadInput::from_args(&a.road)?;

@@ -43,8 +43,11 @@ pub fn parse_duration_s(s: &str) -> anyhow::Result<f64> {
         .trim()
         .parse()
         .map_err(|_| bad(format!("--duration '{s}': '{value}' is not a number")))?;
-    if !(x.is_finite() && x > 0.0) {
-        return Err(bad(format!("--duration '{s}' must be > 0")));
+    // A daily exposure (ISO 2631-1 Annex B, Directive 2002/44/EC) is at most a day.
+    if !(x.is_finite() && x > 0.0 && x * scale <= 86_400.0) {
+        return Err(bad(format!(
+            "--duration '{s}' must be > 0 and at most 24h (a daily exposure)"
+        )));
     }
     Ok(x * scale)
 }
@@ -94,7 +97,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         let e = comfort::evaluate(&ch.values_m_s2, record.fs_hz, &opt)
             .map_err(|e| bad(format!("{}: channel '{}': {e}", a.file, ch.name)))?;
         for w in &e.warnings {
-            eprintln!("warning: {}: channel '{}': {w}", a.file, ch.name);
+            errln!("warning: {}: channel '{}': {w}", a.file, ch.name);
         }
         results.push((ch.name.clone(), e));
     }

@@ -42,3 +42,16 @@ pub fn print_json(value: &serde_json::Value) -> anyhow::Result<()> {
     outln!("{}", serde_json::to_string_pretty(value)?)?;
     Ok(())
 }
+
+/// The folder of a folder output (`ride --out`, `batch --out`): `-` and an empty path are
+/// refused (a folder of files cannot go to standard output, and an empty name would write into
+/// the current folder).
+pub fn output_folder<'a>(option: &str, path: &'a str) -> anyhow::Result<&'a std::path::Path> {
+    if path.trim().is_empty() || path == "-" {
+        return Err(ridelab::Error::InvalidRequest(format!(
+            "{option} '{path}': name a folder (it receives several files)"
+        ))
+        .into());
+    }
+    Ok(std::path::Path::new(path))
+}

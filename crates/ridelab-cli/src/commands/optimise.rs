@@ -43,6 +43,7 @@ pub fn optimise(a: &OptimiseArgs) -> anyhow::Result<()> {
     check_speeds(a.speeds_kmh)?;
     let doc = vehicle::load(a.vehicle)?;
     let bounds: Vec<Bound> = a.params.iter().map(|p| Bound::parse(p)).collect::<Result<_, _>>()?;
+    ridelab::study::check_distinct(bounds.iter().map(|b| b.name.as_str()))?;
     let constraints: Vec<Constraint> = a
         .constraints
         .iter()

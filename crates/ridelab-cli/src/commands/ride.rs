@@ -168,7 +168,7 @@ pub fn run(q: &Request) -> anyhow::Result<()> {
             .sum();
         ridelab::limits::ride_memory(total, &format!("--report over {} runs", jobs.len()))?;
     }
-    let out_dir = q.out.map(std::path::Path::new);
+    let out_dir = q.out.map(|d| super::output_folder("--out", d)).transpose()?;
     if let Some(dir) = out_dir {
         std::fs::create_dir_all(dir)
             .map_err(|e| ridelab::Error::io(format!("--out {}: cannot create", dir.display()), e))?;
@@ -227,7 +227,7 @@ pub fn run(q: &Request) -> anyhow::Result<()> {
             &dir.join(OUT_MANIFEST),
             serde_json::to_string_pretty(&listing)?.as_bytes(),
         )?;
-        eprintln!(
+        errln!(
             "note: wrote {} files to {} (listed in {OUT_MANIFEST})",
             written.len(),
             dir.display()
@@ -258,7 +258,7 @@ pub fn run(q: &Request) -> anyhow::Result<()> {
     let lengths: Vec<f64> = runs.iter().map(|r| r.0.length_m()).collect();
     let rides: Vec<ProfileRide> = runs.into_iter().map(|r| r.1).collect();
     for w in &warnings {
-        eprintln!("warning: {w}");
+        errln!("warning: {w}");
     }
     report(q.vehicle, road, &lengths, &rides, &segment_iri, &warnings, q.format)
 }
@@ -317,11 +317,11 @@ pub fn report(
 ) -> anyhow::Result<()> {
     for r in runs {
         for w in &r.warnings {
-            eprintln!("warning: {} km/h, {}: {w}", r.speed_kmh, r.contact.name());
+            errln!("warning: {} km/h, {}: {w}", r.speed_kmh, r.contact.name());
         }
         for s in &r.seats {
             for w in &s.comfort.warnings {
-                eprintln!("warning: {} km/h, {}: {w}", r.speed_kmh, s.name);
+                errln!("warning: {} km/h, {}: {w}", r.speed_kmh, s.name);
             }
         }
     }

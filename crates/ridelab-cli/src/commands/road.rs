@@ -72,13 +72,13 @@ fn bad(msg: String) -> anyhow::Error {
 pub fn read_file(path: &str, opt: &ReadOptions) -> anyhow::Result<(Profile, ReadReport)> {
     let (p, report) = read_profile(path, opt)?;
     if report.bridged_points > 0 {
-        eprintln!(
+        errln!(
             "note: {path}: bridged {} invalid point(s) by linear interpolation",
             report.bridged_points
         );
     }
     if report.resampled {
-        eprintln!(
+        errln!(
             "note: {path}: resampled {} irregular points onto {} points at {} m",
             report.original_points,
             p.len(),
@@ -86,7 +86,7 @@ pub fn read_file(path: &str, opt: &ReadOptions) -> anyhow::Result<(Profile, Read
         );
     }
     for w in &report.warnings {
-        eprintln!("warning: {path}: {w}");
+        errln!("warning: {path}: {w}");
     }
     Ok((p, report))
 }
@@ -180,7 +180,7 @@ pub fn iri(a: &ProfileArgs, segment_m: f64, format: Format) -> anyhow::Result<()
     let mut warnings = report.warnings.clone();
     let worst = overall.iri_left_m_per_km.max(overall.iri_right_m_per_km.unwrap_or(0.0));
     if let Some(w) = ridelab::roughness::iri::plausibility_warning(worst) {
-        eprintln!("warning: {}: {w}", a.profile);
+        errln!("warning: {}: {w}", a.profile);
         warnings.push(w);
     }
     match format {
@@ -361,9 +361,10 @@ pub fn generate_road(g: &GenerateArgs) -> anyhow::Result<()> {
     };
     let (p, report) = generate(&spec)?;
     if report.clipped_to_nyquist {
-        eprintln!(
+        errln!(
             "note: upper band limit lowered to the Nyquist frequency {:.3} cycles/m of the {} m spacing",
-            report.band.1, g.spacing
+            report.band.1,
+            g.spacing
         );
     }
     write_profile(&p, g.output.as_deref())

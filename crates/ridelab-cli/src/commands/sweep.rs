@@ -47,6 +47,7 @@ pub fn sweep(a: &SweepArgs) -> anyhow::Result<()> {
         .iter()
         .map(|p| ParamRange::parse(p))
         .collect::<Result<_, _>>()?;
+    ridelab::study::check_distinct(grid.iter().map(|g| g.name.as_str()))?;
     if grid.is_empty() {
         return Err(Error::InvalidRequest("give at least one --param NAME=LO:HI:STEP".into()).into());
     }

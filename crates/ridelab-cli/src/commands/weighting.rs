@@ -39,6 +39,14 @@ pub fn run(name: &str, fs_hz: f64, format: Format) -> anyhow::Result<()> {
             }
         })
         .collect();
+    if rows.iter().all(|r| r.digital.is_none()) {
+        return Err(ridelab::Error::InvalidRequest(format!(
+            "--fs {fs_hz}: every band of {} ({lo}–{hi} Hz) is above the Nyquist frequency {} Hz",
+            w.as_str(),
+            fs_hz / 2.0
+        ))
+        .into());
+    }
     let (err_db, at) = d.realisation_error_db();
     if !err_db.is_finite()
         || rows

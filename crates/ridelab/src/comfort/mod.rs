@@ -116,13 +116,27 @@ pub struct Evaluation {
     pub warnings: Vec<String>,
 }
 
-/// The weighted signal the time-dependent quantities of [`evaluate`] are computed from.
+/// The weighted signal the time-dependent quantities of [`evaluate`] are computed from. The
+/// signal's mean is removed first: every ISO 2631-1 weighting has no response at 0 Hz (its
+/// band-limiting high pass), but a steady offset — gravity left in a vertical record, a sensor
+/// offset — would otherwise start the time-domain filter with a step and leak through the FFT's
+/// zero padding (a constant 9.81 m/s² read as a_w 0.47 m/s²).
 pub fn weighted_signal(signal_m_s2: &[f64], fs_hz: f64, w: WeightingName, method: WeightingMethod) -> Vec<f64> {
+    let centred = without_mean(signal_m_s2);
     match method {
-        WeightingMethod::Time => DigitalWeighting::design(w, fs_hz).filter(signal_m_s2),
-        WeightingMethod::Frequency => quantities::weight_frequency_domain(signal_m_s2, fs_hz, w),
+        WeightingMethod::Time => DigitalWeighting::design(w, fs_hz).filter(&centred),
+        WeightingMethod::Frequency => quantities::weight_frequency_domain(&centred, fs_hz, w),
     }
 }
+
+/// The signal less its mean.
+fn without_mean(x: &[f64]) -> Vec<f64> {
+    let mean = x.iter().sum::<f64>() / x.len().max(1) as f64;
+    x.iter().map(|v| v - mean).collect()
+}
+
+/// A steady offset above this is reported when it is removed, m/s².
+pub const REPORTED_OFFSET_M_S2: f64 = 0.01;
 
 /// Evaluates one acceleration signal (m/s², sampled at `fs_hz`) per ISO 2631-1.
 pub fn evaluate(signal_m_s2: &[f64], fs_hz: f64, opt: &Options) -> Result<Evaluation, Error> {
@@ -179,6 +193,16 @@ pub fn evaluate(signal_m_s2: &[f64], fs_hz: f64, opt: &Options) -> Result<Evalua
             realisation_error.1
         ));
     }
+    let mean = signal_m_s2.iter().sum::<f64>() / n as f64;
+    if mean.abs() > REPORTED_OFFSET_M_S2 {
+        warnings.push(format!(
+            "a steady offset of {mean:.4} m/s² (gravity or a sensor offset?) was removed: the weightings have no \
+             response at 0 Hz"
+        ));
+    }
+    let largest = signal_m_s2.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let centred = without_mean(signal_m_s2);
+    let signal_m_s2 = centred.as_slice();
     let exact = quantities::weight_frequency_domain(signal_m_s2, fs_hz, w);
     let aw = quantities::rms(&exact);
     let timed = match opt.method {
@@ -206,7 +230,6 @@ pub fn evaluate(signal_m_s2: &[f64], fs_hz: f64, opt: &Options) -> Result<Evalua
         ("peak", peak),
     ];
     if let Some((name, value)) = results.iter().find(|r| !r.1.is_finite()) {
-        let largest = signal_m_s2.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         return Err(Error::Data(format!(
             "{name} is {value}: the signal's values (up to {largest:e} m/s²) overflow the evaluation; check its units \
              and magnitudes"

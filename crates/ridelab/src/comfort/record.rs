@@ -74,6 +74,12 @@ pub fn parse_csv(text: &str, origin: &str, timing: &Timing, unit: AccelUnit) -> 
         .iter()
         .map(str::to_string)
         .collect();
+    if headers.iter().all(|h| h.parse::<f64>().is_ok()) {
+        return Err(Error::Data(format!(
+            "{origin}: line 1: the first row holds numbers, not column names: add a header row naming the \
+             channels (and the time column, if any)"
+        )));
+    }
     let time_col = match timing {
         Timing::TimeColumn(name) => Some(headers.iter().position(|h| h == name).ok_or_else(|| {
             Error::Data(format!(

@@ -32,6 +32,11 @@ pub fn write_output(path: &Path, contents: &[u8]) -> Result<(), Error> {
     if path.as_os_str() == STDOUT {
         return write_stdout(contents);
     }
+    if path.as_os_str().is_empty() {
+        return Err(Error::InvalidRequest(
+            "an output path is empty: name a file, or - for standard output".into(),
+        ));
+    }
     // `metadata` follows links the way the kernel does, including the magic links of `/proc`
     // (`/dev/stdout` → `/proc/self/fd/1` → `pipe:[…]`), which `read_link` cannot follow by name.
     match std::fs::metadata(path) {
@@ -108,10 +113,10 @@ fn folder_of(path: &Path) -> &Path {
 fn write_replacing(shown: &Path, target: &Path, contents: &[u8]) -> Result<(), Error> {
     let tmp = temporary_name(target, std::process::id());
     let fail = |e: std::io::Error| Error::io(format!("{}: cannot write", shown.display()), e);
-    let written = std::fs::File::create(&tmp).and_then(|mut f| {
-        f.write_all(contents)?;
-        f.sync_data()
-    });
+    // No `fsync`: the rename makes the write atomic against a crash of the process (what a
+    // `kill -9` or a full disk does); durability across a power cut is the file system's. A
+    // batch writes one file per job, and 1600 `fsync`s cost it 12 %.
+    let written = std::fs::File::create(&tmp).and_then(|mut f| f.write_all(contents));
     if let Err(e) = written {
         let _ = std::fs::remove_file(&tmp);
         return Err(fail(e));

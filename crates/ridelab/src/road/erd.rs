@@ -92,13 +92,16 @@ pub fn parse_erd(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Profile
             values.len()
         )));
     }
-    let find = |want: &[&str]| {
+    // A label names a wheel path as a whole word (`L`, `LWP`) or by its start (`Left`,
+    // `Left_Elev`): `Lane_Center` or `Rut` name none.
+    let find = |word: &str| {
+        let letter = &word[..1];
         labels.iter().take(nchan).position(|l| {
-            want.iter()
-                .any(|w| l.eq_ignore_ascii_case(w) || l.to_ascii_lowercase().starts_with(w))
+            let l = l.to_ascii_lowercase();
+            l == letter || l == format!("{letter}wp") || l.starts_with(word)
         })
     };
-    let (left, right) = match (find(&["left", "l"]), find(&["right", "r"]), nchan) {
+    let (left, right) = match (find("left"), find("right"), nchan) {
         (Some(l), Some(r), _) => (l, Some(r)),
         (_, _, 1) => (0, None),
         (_, _, 2) => (0, Some(1)),
@@ -111,11 +114,18 @@ pub fn parse_erd(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Profile
     let scale_of = |c: usize| -> Result<f64, Error> {
         match opt.unit {
             Some(u) => Ok(u.to_m()),
-            None => match units.get(c) {
-                Some(u) => LengthUnit::parse(u)
-                    .map(LengthUnit::to_m)
-                    .ok_or_else(|| Error::Data(format!("{origin}: channel {} has unit '{u}'; give --units", c + 1))),
-                None => Ok(1.0),
+            // One unit for every channel, or one per channel.
+            None => match (units.len(), units.get(c)) {
+                (1, _) | (_, Some(_)) => {
+                    let u = units.get(c).unwrap_or(&units[0]);
+                    LengthUnit::parse(u)
+                        .map(LengthUnit::to_m)
+                        .ok_or_else(|| Error::Data(format!("{origin}: channel {} has unit '{u}'; give --units", c + 1)))
+                }
+                (0, _) => Ok(1.0),
+                (n, None) => Err(Error::Data(format!(
+                    "{origin}: UNITS names {n} units for {nchan} channels; give one per channel or --units"
+                ))),
             },
         }
     };
@@ -166,9 +176,10 @@ pub fn parse_erd(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Profile
         None => (
             units
                 .get(left)
+                .or(units.first())
                 .and_then(|u| LengthUnit::parse(u))
                 .unwrap_or(LengthUnit::M),
-            if units.get(left).is_some() { "header" } else { "default" },
+            if units.is_empty() { "default" } else { "header" },
         ),
     };
     let report = ReadReport {

@@ -18,13 +18,17 @@
 use super::profile::{Profile, resample_linear};
 use crate::error::Error;
 
-/// Length unit of the elevations.
+/// Length unit of a column (elevations or distances).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LengthUnit {
     /// Metres.
     M,
     /// Millimetres.
     Mm,
+    /// Centimetres.
+    Cm,
+    /// Kilometres (chainages).
+    Km,
     /// Inches.
     In,
     /// Feet.
@@ -37,6 +41,8 @@ impl LengthUnit {
         match self {
             LengthUnit::M => 1.0,
             LengthUnit::Mm => 1e-3,
+            LengthUnit::Cm => 1e-2,
+            LengthUnit::Km => 1e3,
             LengthUnit::In => 0.0254,
             LengthUnit::Ft => 0.3048,
         }
@@ -47,18 +53,23 @@ impl LengthUnit {
         match self {
             LengthUnit::M => "m",
             LengthUnit::Mm => "mm",
+            LengthUnit::Cm => "cm",
+            LengthUnit::Km => "km",
             LengthUnit::In => "in",
             LengthUnit::Ft => "ft",
         }
     }
 
-    /// Parses `m`, `mm`, `in`, `ft`.
+    /// Parses a unit's symbol or name: `m`, `mm`, `cm`, `km`, `in`, `ft`, and `metres`,
+    /// `millimeters`, `inch`, `inches`, `foot`, `feet`, ….
     pub fn parse(s: &str) -> Option<Self> {
         match s.trim().to_ascii_lowercase().as_str() {
-            "m" => Some(LengthUnit::M),
-            "mm" => Some(LengthUnit::Mm),
-            "in" | "inch" => Some(LengthUnit::In),
-            "ft" | "feet" => Some(LengthUnit::Ft),
+            "m" | "metre" | "metres" | "meter" | "meters" => Some(LengthUnit::M),
+            "mm" | "millimetre" | "millimetres" | "millimeter" | "millimeters" => Some(LengthUnit::Mm),
+            "cm" | "centimetre" | "centimetres" | "centimeter" | "centimeters" => Some(LengthUnit::Cm),
+            "km" | "kilometre" | "kilometres" | "kilometer" | "kilometers" => Some(LengthUnit::Km),
+            "in" | "inch" | "inches" => Some(LengthUnit::In),
+            "ft" | "foot" | "feet" => Some(LengthUnit::Ft),
             _ => None,
         }
     }
@@ -139,45 +150,55 @@ pub struct ReadReport {
 /// value past it is a sentinel, a unit mistake or a corrupt cell.
 pub const MAX_ELEVATION_M: f64 = 1e4;
 
-/// Unit suffix of a column name: `_mm`, `[mm]`, `(mm)`, ` mm` (and m, in, ft).
-fn unit_suffix(name: &str) -> Option<LengthUnit> {
-    let n = name.to_ascii_lowercase();
-    for (suffix, unit) in [
-        ("mm", LengthUnit::Mm),
-        ("in", LengthUnit::In),
-        ("ft", LengthUnit::Ft),
-        ("m", LengthUnit::M),
-    ] {
-        for form in [
-            format!("_{suffix}"),
-            format!("[{suffix}]"),
-            format!("({suffix})"),
-            format!(" {suffix}"),
-        ] {
-            if n.trim_end().ends_with(&form) {
-                return Some(unit);
-            }
-        }
+/// The unit a column name declares: a bracketed unit (`[mm]`, `(feet)`) or a last word after
+/// `_` or a space (`left_mm`, `Distance ft`). A bracketed text that is no length unit is an
+/// error: a unit the reader does not know must not be read as metres.
+fn column_unit(name: &str) -> Result<Option<LengthUnit>, String> {
+    let n = name.trim();
+    if let Some(open) = n.find(['[', '(']) {
+        let inner = n[open + 1..].trim_end_matches([']', ')']).trim();
+        return LengthUnit::parse(inner)
+            .map(Some)
+            .ok_or_else(|| format!("unit '{inner}' of column '{name}' is not a length unit (m, mm, cm, km, in, ft)"));
     }
-    None
+    Ok(n.rfind(['_', ' ']).and_then(|i| LengthUnit::parse(&n[i + 1..])))
 }
 
+/// A column name without its unit, lower case: `Left [mm]` → `left`, `distance_ft` → `distance`.
 fn stem(name: &str) -> String {
     let n = name.trim().to_ascii_lowercase();
     let cut = n.find(['[', '(']).unwrap_or(n.len());
-    let n = n[..cut].trim().to_string();
-    for s in ["_mm", "_m", "_in", "_ft"] {
-        if let Some(x) = n.strip_suffix(s) {
-            return x.to_string();
-        }
+    let n = n[..cut].trim();
+    match n.rfind(['_', ' ']) {
+        Some(i) if LengthUnit::parse(&n[i + 1..]).is_some() => n[..i].trim().to_string(),
+        _ => n.to_string(),
     }
-    n
+}
+
+/// Which wheel path a column names, by whole words of its stem: `left`, `l`, `lwp`
+/// (`Elevation L`, `left_elevation`) or `right`, `r`, `rwp`.
+fn side(name: &str) -> Option<WheelSide> {
+    let stem = stem(name);
+    let words: Vec<&str> = stem.split(|c: char| !c.is_ascii_alphanumeric()).collect();
+    let has = |w: &[&str]| words.iter().any(|x| w.contains(x));
+    match (has(&["left", "l", "lwp"]), has(&["right", "r", "rwp"])) {
+        (true, false) => Some(WheelSide::Left),
+        (false, true) => Some(WheelSide::Right),
+        _ => None,
+    }
+}
+
+/// A wheel path named by a column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum WheelSide {
+    Left,
+    Right,
 }
 
 fn is_distance(name: &str) -> bool {
     matches!(
         stem(name).as_str(),
-        "distance" | "dist" | "x" | "station" | "chainage" | "s" | "distance_m"
+        "distance" | "dist" | "x" | "station" | "chainage" | "s"
     )
 }
 
@@ -257,14 +278,10 @@ pub fn parse_profile(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Pro
     let elev_cols: Vec<usize> = (0..names.len()).filter(|j| Some(*j) != dist_col).collect();
     let (left_col, right_col) = match elev_cols.as_slice() {
         [a] => (*a, None),
-        [a, b] => {
-            let (sa, sb) = (stem(&names[*a]), stem(&names[*b]));
-            if sa.starts_with('r') && sb.starts_with('l') {
-                (*b, Some(*a))
-            } else {
-                (*a, Some(*b))
-            }
-        }
+        [a, b] => match (side(&names[*a]), side(&names[*b])) {
+            (Some(WheelSide::Right), _) | (_, Some(WheelSide::Left)) => (*b, Some(*a)),
+            _ => (*a, Some(*b)),
+        },
         [] => return Err(err(first_line, "no elevation column".into())),
         _ => {
             return Err(err(
@@ -277,17 +294,38 @@ pub fn parse_profile(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Pro
             ));
         }
     };
-    let (unit, unit_from) = match (opt.unit, unit_suffix(&names[left_col])) {
-        (Some(u), _) => (u, "option"),
-        (None, Some(u)) => (u, "header"),
-        (None, None) => (LengthUnit::M, "default"),
+    // Each column's unit: the option's, else its header's, else metres; an option that
+    // contradicts a header is refused rather than either being chosen silently.
+    let unit_of = |col: usize, option: Option<LengthUnit>, flag: &str| -> Result<(LengthUnit, &'static str), Error> {
+        // An unknown bracketed unit is refused, unless the option says what the column holds.
+        let header = match column_unit(&names[col]) {
+            Ok(h) => h,
+            Err(m) if option.is_none() => return Err(err(first_line, format!("{m}; give {flag}"))),
+            Err(_) => None,
+        };
+        match (option, header) {
+            (Some(o), Some(h)) if o != h => Err(err(
+                first_line,
+                format!(
+                    "{flag} {} contradicts the unit {} of column '{}'; drop one",
+                    o.name(),
+                    h.name(),
+                    names[col]
+                ),
+            )),
+            (Some(o), _) => Ok((o, "option")),
+            (None, Some(h)) => Ok((h, "header")),
+            (None, None) => Ok((LengthUnit::M, "default")),
+        }
     };
-    let (x_unit, x_unit_from) = match (opt.distance_unit, dist_col.and_then(|d| unit_suffix(&names[d]))) {
-        (Some(u), _) => (u, "option"),
-        (None, Some(u)) => (u, "header"),
-        (None, None) => (LengthUnit::M, "default"),
+    let (unit, unit_from) = unit_of(left_col, opt.unit, "--units")?;
+    let right_unit = right_col.map(|c| unit_of(c, opt.unit, "--units")).transpose()?;
+    let (x_unit, x_unit_from) = match dist_col {
+        Some(d) => unit_of(d, opt.distance_unit, "--distance-units")?,
+        None => (LengthUnit::M, "default"),
     };
-    let (scale, x_scale) = (unit.to_m(), x_unit.to_m());
+    let scales = [unit.to_m(), right_unit.map_or(1.0, |u| u.0.to_m())];
+    let x_scale = x_unit.to_m();
     let n_tracks = if right_col.is_some() { 2 } else { 1 };
     // Cells are parsed as they are read: no line or cell is kept as a string.
     let mut x: Vec<f64> = Vec::new();
@@ -336,7 +374,7 @@ pub fn parse_profile(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Pro
             x_line.push(line);
         }
         for (t, col) in std::iter::once(left_col).chain(right_col).enumerate() {
-            let cell = row[col];
+            let (cell, scale) = (row[col], scales[t]);
             let v = cell
                 .parse::<f64>()
                 .ok()
@@ -347,11 +385,11 @@ pub fn parse_profile(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Pro
                 return Err(err(
                     line,
                     format!(
-                        "column {} ('{}'): elevation {cell} {} is not a road elevation (more than {MAX_ELEVATION_M} m from the datum); \
+                        "column {} ('{}'): elevation {cell} is {} m, not a road elevation (more than {MAX_ELEVATION_M} m from the datum); \
                          if it marks an invalid point, give --sentinel {cell} (with --bridge-gaps to interpolate across)",
                         col + 1,
                         names[col],
-                        unit.name()
+                        v * scale
                     ),
                 ));
             }
@@ -411,7 +449,9 @@ pub fn parse_profile(text: &str, origin: &str, opt: &ReadOptions) -> Result<(Pro
             .map(|w| ((w[1] - w[0]) - mean).abs() / mean)
             .fold(0.0, f64::max);
         report.spacing_irregularity = irregular;
-        if irregular > 0.01 {
+        // Resampled when irregular, or when another spacing is asked for.
+        let other_spacing = opt.resample_m.is_some_and(|dx| (dx - mean).abs() > 1e-9 * mean);
+        if irregular > 0.01 || other_spacing {
             match opt.resample_m {
                 Some(dx) => {
                     crate::limits::profile_points(

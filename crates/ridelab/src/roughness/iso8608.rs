@@ -95,6 +95,15 @@ pub fn fit(track: &[f64], spacing_m: f64) -> Result<Iso8608Fit, Error> {
         .filter(|(_, g)| *g > 0.0)
         .map(|(n, g)| ((n / N0).log10(), g.log10()))
         .collect();
+    // A flat road (or one flat over the fitted band) has no roughness to fit: no class, not H.
+    if pts.len() < 3 {
+        return Err(Error::Data(format!(
+            "the profile has no roughness between {lo:.3} and {hi:.3} cycles/m ({} of {} bands above zero): \
+             no ISO 8608 fit or class",
+            pts.len(),
+            bands.len()
+        )));
+    }
     let m = pts.len() as f64;
     let (sx, sy) = pts.iter().fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
     let (mx, my) = (sx / m, sy / m);

@@ -113,6 +113,21 @@ impl Bound {
     }
 }
 
+/// Refuses a parameter given twice (`--param k=… --param k=…`, or `a+b` next to `b`): only one
+/// value could be used, and the table or the optimum would name the other.
+pub fn check_distinct<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<(), Error> {
+    let mut seen: Vec<&str> = Vec::new();
+    for name in names.into_iter().flat_map(|n| n.split('+')).map(str::trim) {
+        if seen.contains(&name) {
+            return Err(Error::InvalidRequest(format!(
+                "--param: '{name}' is given twice; give each parameter once"
+            )));
+        }
+        seen.push(name);
+    }
+    Ok(())
+}
+
 /// `(name, value)` overrides for [`crate::vehicle::ModelDoc::resolve_with`] from bounded
 /// parameters and their values.
 pub fn overrides(bounds: &[Bound], values: &[f64]) -> Vec<(String, f64)> {
