@@ -678,6 +678,7 @@ fn option_values_are_parsed_strictly_and_errors_name_the_option() {
         ("class:C,seed=1.9", "seed '1.9'"),
         ("class:Cxyz", "class 'Cxyz'"),
         ("class:C,length=-5", "length '-5'"),
+        ("class:C,seed=1,seed=2", "seed is given twice"),
     ] {
         fails(
             &dir,
@@ -900,6 +901,22 @@ fn edge_roads_are_driven_or_refused_as_they_should_be() {
         2,
         &["no roughness", "no ISO 8608 fit"],
     );
+    // A moving-average base longer than the road would flatten it.
+    fails(
+        &dir,
+        &[
+            "ride",
+            "golden-car",
+            "--road",
+            &one,
+            "--speed",
+            "60",
+            "--contact",
+            "average:1e9",
+        ],
+        2,
+        &["longer than the road"],
+    );
     // --resample on a regular file resamples it.
     let v = json(&dir, &["road", "info", &one, "--resample", "0.05", "--format", "json"]);
     assert_eq!(v["resampled"], true);
@@ -919,4 +936,33 @@ fn a_full_standard_error_ends_with_the_exit_code_not_a_panic() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn a_lag_search_longer_than_the_record_is_refused_at_once() {
+    let dir = temp_dir("lag");
+    let base = ["half-car-scooter", "--bump", "circular:0.12", "--speed", "36"];
+    let out = ridelab(&dir, &[&["ride"][..], &base, &["--out", "sig"]].concat());
+    assert!(out.status.success(), "{}", stderr(&out));
+    let started = std::time::Instant::now();
+    for lag in ["1e308", "-1"] {
+        fails(
+            &dir,
+            &[
+                &["calibrate"][..],
+                &base,
+                &[
+                    "--param",
+                    "tyre_k=20000:200000",
+                    "--signals",
+                    "sig/half-car-scooter_36kmh_time.csv",
+                ],
+                &["--max-lag-s", lag],
+            ]
+            .concat(),
+            2,
+            &["--max-lag-s", "duration"],
+        );
+    }
+    assert!(started.elapsed().as_secs() < 30);
 }

@@ -23,10 +23,15 @@ pub fn load_road(spec: &str, read: &ridelab::road::read::ReadOptions) -> anyhow:
         let class = ridelab::road::synth::RoadSpec::class_of(name)
             .ok_or_else(|| bad(format!("--road '{spec}': class '{name}': give one of A … H")))?;
         let (mut seed, mut length, mut spacing) = (1u64, 1000.0, 0.05);
+        let mut seen: Vec<&str> = Vec::new();
         for kv in parts {
             let (k, v) = kv
                 .split_once('=')
                 .ok_or_else(|| bad(format!("--road '{spec}': '{kv}' is not key=value")))?;
+            if seen.contains(&k.trim()) {
+                return Err(bad(format!("--road '{spec}': {} is given twice", k.trim())));
+            }
+            seen.push(k.trim());
             let num = |v: &str| {
                 v.trim()
                     .parse::<f64>()

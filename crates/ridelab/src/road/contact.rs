@@ -94,7 +94,15 @@ impl Contact {
     pub fn apply(&self, track: &[f64], dx_m: f64, tyre: Option<&TyreContext>) -> Result<Vec<f64>, Error> {
         match self {
             Contact::Point => Ok(track.to_vec()),
-            Contact::MovingAverage { base_m } => Ok(moving_average(track, ((base_m / dx_m).round() as usize).max(1))),
+            Contact::MovingAverage { base_m } => {
+                let road_m = (track.len().saturating_sub(1)) as f64 * dx_m;
+                if *base_m > road_m {
+                    return Err(Error::InvalidRequest(format!(
+                        "the moving average's base {base_m} m is longer than the road ({road_m:.3} m): it would flatten it"
+                    )));
+                }
+                Ok(moving_average(track, ((base_m / dx_m).round() as usize).max(1)))
+            }
             Contact::Cams(scaling) => {
                 let cam = self.cam_for(scaling, tyre)?;
                 Ok(cam.effective(track, dx_m).0)

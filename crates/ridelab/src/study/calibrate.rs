@@ -343,6 +343,14 @@ pub fn calibrate_signals(
     if measured.channels.is_empty() || measured.channels.iter().any(|c| c.len() < 2) {
         return Err(Error::InvalidRequest("calibrate: no measured signal".into()));
     }
+    // The lag search costs (2·max_lag·fs + 1) correlations of the whole record: bounded by the
+    // record's own duration, beyond which no part of it would overlap the simulation anyway.
+    let duration_s = measured.channels[0].len() as f64 / measured.fs_hz;
+    if !(max_lag_s.is_finite() && (0.0..=duration_s).contains(&max_lag_s)) {
+        return Err(Error::InvalidRequest(format!(
+            "--max-lag-s {max_lag_s}: give a lag from 0 to the measured record's duration, {duration_s:.3} s"
+        )));
+    }
     if !(measured.fs_hz.is_finite() && measured.fs_hz > 0.0) {
         return Err(Error::InvalidRequest(format!(
             "calibrate: sampling rate {} Hz must be > 0",
