@@ -177,6 +177,12 @@ fn outputs_go_to_stdout_devices_links_and_pipes_without_replacing_them() {
     let out = ridelab(&dir, &[&ride[..], &["--report", "/dev/stdout"]].concat());
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(String::from_utf8_lossy(&out.stdout).starts_with("<!DOCTYPE html>"));
+    // A temporary a killed run left beside an output is removed when the output is written.
+    let stale = dir.join(".road.csv.ridelab-4000000000.tmp");
+    std::fs::write(&stale, "partial").unwrap();
+    let out = ridelab(&dir, &[&generate[..], &["-o", "road.csv"]].concat());
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(!stale.exists() && dir.join("road.csv").exists());
     // A folder is refused, and left alone.
     std::fs::create_dir_all(dir.join("folder")).unwrap();
     fails(

@@ -14,7 +14,8 @@
 //! * a folder is refused.
 //!
 //! Temporaries left by a process that was killed (`kill -9` between write and rename) carry its
-//! process id; [`clean_stale_temporaries`] removes those whose process no longer runs.
+//! process id; those whose process no longer runs are removed before a file of the same name is
+//! written, and [`clean_stale_temporaries`] removes every one in a folder.
 
 use crate::error::Error;
 use std::io::Write;
@@ -48,11 +49,23 @@ pub fn write_output(path: &Path, contents: &[u8]) -> Result<(), Error> {
         // An existing file, possibly behind links: the file itself is replaced, the links stay.
         Ok(_) => {
             let target = std::fs::canonicalize(path).map_err(|e| Error::io(path.display(), e))?;
+            clean_stale_temporaries_of(&target);
             write_replacing(path, &target, contents)
         }
         // A new file, or a dangling link whose target is created.
-        Err(_) => write_replacing(path, &resolve_links(path)?, contents),
+        Err(_) => {
+            let target = resolve_links(path)?;
+            clean_stale_temporaries_of(&target);
+            write_replacing(path, &target, contents)
+        }
     }
+}
+
+/// [`write_output`] for a regular file in a folder whose stale temporaries were removed once
+/// ([`clean_stale_temporaries`]) before many files are written into it (a batch's job files):
+/// no folder listing per file.
+pub fn write_output_in_cleaned_folder(path: &Path, contents: &[u8]) -> Result<(), Error> {
+    write_replacing(path, path, contents)
 }
 
 /// Writes to standard output and flushes it, turning a failed write (a full disk, a closed
@@ -132,6 +145,10 @@ fn write_replacing(shown: &Path, target: &Path, contents: &[u8]) -> Result<(), E
 /// processes, and every file that is not one of ridelab's temporaries, are left alone. Where the
 /// platform cannot tell whether a process runs (no `/proc`), nothing is removed.
 pub fn clean_stale_temporaries(dir: &Path) -> usize {
+    clean_matching(dir, |_| true)
+}
+
+fn clean_matching(dir: &Path, wanted: impl Fn(&str) -> bool) -> usize {
     if !Path::new("/proc/self").exists() {
         return 0;
     }
@@ -141,7 +158,7 @@ pub fn clean_stale_temporaries(dir: &Path) -> usize {
     let mut removed = 0;
     for entry in entries.flatten() {
         let name = entry.file_name().to_string_lossy().into_owned();
-        let Some(pid) = temporary_pid(&name) else {
+        let Some(pid) = temporary_pid(&name).filter(|_| wanted(&name)) else {
             continue;
         };
         let alive = Path::new(&format!("/proc/{pid}")).exists();
@@ -150,6 +167,15 @@ pub fn clean_stale_temporaries(dir: &Path) -> usize {
         }
     }
     removed
+}
+
+/// Removes the stale temporaries of one target (`.NAME.ridelab-PID.tmp` beside it).
+fn clean_stale_temporaries_of(target: &Path) {
+    let name = target
+        .file_name()
+        .map(|n| format!(".{}{TMP_TAG}", n.to_string_lossy()))
+        .unwrap_or_default();
+    clean_matching(folder_of(target), |file| file.starts_with(&name));
 }
 
 /// The process id in a temporary's name `.NAME.ridelab-PID.tmp`, `None` for any other name.

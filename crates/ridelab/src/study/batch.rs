@@ -728,7 +728,7 @@ pub fn run_batch(
             warnings: Vec::new(),
         });
         let text = serde_json::to_string(&file).map_err(|e| Error::Numerical(format!("batch job {i}: {e}")))?;
-        crate::report::write_output(&path_of(i), text.as_bytes())?;
+        crate::report::output::write_output_in_cleaned_folder(&path_of(i), text.as_bytes())?;
         let n = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
         progress(n, jobs.len());
         Ok(())
