@@ -116,27 +116,33 @@ pub struct Evaluation {
     pub warnings: Vec<String>,
 }
 
-/// The weighted signal the time-dependent quantities of [`evaluate`] are computed from. The
-/// signal's mean is removed first: every ISO 2631-1 weighting has no response at 0 Hz (its
-/// band-limiting high pass), but a steady offset — gravity left in a vertical record, a sensor
-/// offset — would otherwise start the time-domain filter with a step and leak through the FFT's
-/// zero padding (a constant 9.81 m/s² read as a_w 0.47 m/s²).
+/// The weighted signal the time-dependent quantities of [`evaluate`] are computed from. A steady
+/// offset above [`OFFSET_M_S2`] is removed first ([`without_offset`]).
 pub fn weighted_signal(signal_m_s2: &[f64], fs_hz: f64, w: WeightingName, method: WeightingMethod) -> Vec<f64> {
-    let centred = without_mean(signal_m_s2);
+    let (centred, _) = without_offset(signal_m_s2);
     match method {
         WeightingMethod::Time => DigitalWeighting::design(w, fs_hz).filter(&centred),
         WeightingMethod::Frequency => quantities::weight_frequency_domain(&centred, fs_hz, w),
     }
 }
 
-/// The signal less its mean.
-fn without_mean(x: &[f64]) -> Vec<f64> {
+/// The signal less its mean when the mean exceeds [`OFFSET_M_S2`], and the mean removed (0 when
+/// none was). Every ISO 2631-1 weighting has no response at 0 Hz (its band-limiting high pass),
+/// but a steady offset — gravity left in a vertical record, a sensor offset — would start the
+/// time-domain filter with a step and leak through the FFT's zero padding (a constant 9.81 m/s²
+/// read as a_w 0.47 m/s²). A smaller mean, such as a ride's Δv/T, is left: removing it would
+/// move the weighted signal on road stretches where the seat is at rest.
+pub fn without_offset(x: &[f64]) -> (std::borrow::Cow<'_, [f64]>, f64) {
     let mean = x.iter().sum::<f64>() / x.len().max(1) as f64;
-    x.iter().map(|v| v - mean).collect()
+    if mean.abs() > OFFSET_M_S2 {
+        (x.iter().map(|v| v - mean).collect::<Vec<_>>().into(), mean)
+    } else {
+        (x.into(), 0.0)
+    }
 }
 
-/// A steady offset above this is reported when it is removed, m/s².
-pub const REPORTED_OFFSET_M_S2: f64 = 0.01;
+/// A steady offset above this is removed before weighting, and said, m/s².
+pub const OFFSET_M_S2: f64 = 0.01;
 
 /// Evaluates one acceleration signal (m/s², sampled at `fs_hz`) per ISO 2631-1.
 pub fn evaluate(signal_m_s2: &[f64], fs_hz: f64, opt: &Options) -> Result<Evaluation, Error> {
@@ -193,16 +199,15 @@ pub fn evaluate(signal_m_s2: &[f64], fs_hz: f64, opt: &Options) -> Result<Evalua
             realisation_error.1
         ));
     }
-    let mean = signal_m_s2.iter().sum::<f64>() / n as f64;
-    if mean.abs() > REPORTED_OFFSET_M_S2 {
+    let largest = signal_m_s2.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let (centred, offset) = without_offset(signal_m_s2);
+    if offset != 0.0 {
         warnings.push(format!(
-            "a steady offset of {mean:.4} m/s² (gravity or a sensor offset?) was removed: the weightings have no \
+            "a steady offset of {offset:.4} m/s² (gravity or a sensor offset?) was removed: the weightings have no \
              response at 0 Hz"
         ));
     }
-    let largest = signal_m_s2.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    let centred = without_mean(signal_m_s2);
-    let signal_m_s2 = centred.as_slice();
+    let signal_m_s2 = &*centred;
     let exact = quantities::weight_frequency_domain(signal_m_s2, fs_hz, w);
     let aw = quantities::rms(&exact);
     let timed = match opt.method {
