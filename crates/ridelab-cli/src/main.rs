@@ -1,7 +1,6 @@
 //! `ridelab`: the command-line front end of the ridelab library. Each subcommand parses its
 //! arguments, calls one library function and prints a table or, with `--format json`, one JSON
-//! document on stdout. Errors go to stderr; exit code 2 for bad input, 1 for other failures, 3 when
-//! a batch finished but some of its jobs failed.
+//! document on stdout. Errors go to stderr, and the exit code tells their kind (see [`exit_code`]).
 
 /// `print!` of results: reports a failed write (a full disk, a closed descriptor) as an error
 /// instead of panicking, and goes to standard error when a file output took standard output
@@ -69,7 +68,7 @@ struct Cli {
     command: Command,
 }
 
-/// A batch that ran to the end with failed jobs: its tables hold the others (exit code 3).
+/// A batch that ran to the end with failed jobs: its tables hold the others (exit code 5).
 #[derive(Debug, thiserror::Error)]
 #[error("{failed} of {jobs} jobs failed (listed in {failures}); the tables hold the others, and a rerun retries them")]
 pub struct JobsFailed {
@@ -78,8 +77,19 @@ pub struct JobsFailed {
     failures: String,
 }
 
-/// Exit code of a batch with failed jobs.
-const EXIT_JOBS_FAILED: u8 = 3;
+/// Exit codes, by what went wrong. A documented part of the interface (README).
+mod exit_code {
+    /// Anything else (a failure that is neither the input's nor the machine's).
+    pub const OTHER: u8 = 1;
+    /// Bad input: a model, file, option or path the user gave.
+    pub const BAD_INPUT: u8 = 2;
+    /// Reading or writing failed (a full disk, a failing device).
+    pub const IO: u8 = 3;
+    /// A numerical failure (an eigen-decomposition that did not converge, an overflow).
+    pub const NUMERICAL: u8 = 4;
+    /// A batch finished, but some of its jobs failed.
+    pub const JOBS_FAILED: u8 = 5;
+}
 
 /// Output format.
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -444,12 +454,19 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             errln!("error: {e}");
-            if e.downcast_ref::<JobsFailed>().is_some() {
-                return ExitCode::from(EXIT_JOBS_FAILED);
-            }
-            let bad_input = e.downcast_ref::<ridelab::Error>().is_some_and(|e| e.is_bad_input())
-                || e.downcast_ref::<ridelab::ModelError>().is_some();
-            ExitCode::from(if bad_input { 2 } else { 1 })
+            let code = if e.downcast_ref::<JobsFailed>().is_some() {
+                exit_code::JOBS_FAILED
+            } else if e.downcast_ref::<ridelab::ModelError>().is_some() {
+                exit_code::BAD_INPUT
+            } else {
+                match e.downcast_ref::<ridelab::Error>() {
+                    Some(l) if l.is_bad_input() => exit_code::BAD_INPUT,
+                    Some(ridelab::Error::Io { .. }) => exit_code::IO,
+                    Some(ridelab::Error::Numerical(_)) => exit_code::NUMERICAL,
+                    _ => exit_code::OTHER,
+                }
+            };
+            ExitCode::from(code)
         }
     }
 }

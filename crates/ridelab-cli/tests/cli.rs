@@ -20,12 +20,12 @@ fn json(args: &[&str]) -> Value {
     serde_json::from_slice(&out.stdout).expect("stdout is one JSON document")
 }
 
-/// A batch whose jobs partly failed: exit code 3, the summary on stdout.
+/// A batch whose jobs partly failed: exit code 5, the summary on stdout.
 fn batch_with_failures(args: &[&str]) -> Value {
     let out = ridelab(args);
     assert_eq!(
         out.status.code(),
-        Some(3),
+        Some(5),
         "ridelab {args:?}: {}",
         String::from_utf8_lossy(&out.stderr)
     );

@@ -126,12 +126,12 @@ fn outputs_go_to_stdout_devices_links_and_pipes_without_replacing_them() {
     {
         use std::os::unix::fs::FileTypeExt;
         assert!(std::fs::metadata("/dev/null").unwrap().file_type().is_char_device());
-        // A full device is an I/O failure (exit 1), not bad input.
+        // A full device is an I/O failure (exit 3), not bad input.
         if Path::new("/dev/full").exists() {
             fails(
                 &dir,
                 &[&generate[..], &["-o", "/dev/full"]].concat(),
-                1,
+                3,
                 &["/dev/full", "No space left"],
             );
             assert!(std::fs::metadata("/dev/full").unwrap().file_type().is_char_device());
@@ -207,7 +207,7 @@ fn a_full_standard_output_is_an_error_not_a_panic() {
         .output()
         .unwrap();
     let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert_eq!(out.status.code(), Some(3), "{err}");
     assert!(
         err.contains("standard output") && err.contains("No space left"),
         "{err}"
@@ -513,10 +513,10 @@ fn batch_reruns_a_job_when_a_reading_option_changes_and_retries_failures() {
         row[k].parse().unwrap()
     };
     let m = manifest(0.25);
-    // later.csv is missing: that job fails, the batch exits 3, says so and prints its summary.
+    // later.csv is missing: that job fails, the batch exits 5, says so and prints its summary.
     let out = ridelab(&dir, &["batch", &m, "--out", "out", "--format", "json"]);
     let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(3), "{err}");
+    assert_eq!(out.status.code(), Some(5), "{err}");
     assert!(err.contains("later.csv") && err.contains("1 of 2 jobs failed"), "{err}");
     let summary: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(summary["failed"], 1);
