@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Peer comparison for ridelab's exact linear simulation (DESIGN.md §7).
+"""Peer comparison for ridelab's exact linear simulation (results in docs/performance.md).
 
 Runs the same job — a built-in model over the analytic test road of
 `ridelab::dynamics::testroad` (sum of ten sines, wheel-base delays), 10^6 steps of 1 ms — in

@@ -1,9 +1,10 @@
-//! The tyre-contact study of MODELS.md §7 on a small set of roads: planar-12dof-iso5982 at 60, 90
+//! The tyre-contact study (docs/validation.md) on a small set of roads: planar-12dof-iso5982 at 60, 90
 //! and 120 km/h with point contact, the 300 mm moving average and the tandem elliptical cams
 //! (R0 = 0.31 m), and the percentage differences Δ of the five responses from point contact.
 //!
 //! `cargo run --release -p ridelab --example contact_study [PROFILE_DIR]` (default
-//! `../shared/data/profiles`). Roads: the measured profiles there, resampled linearly to 25 mm,
+//! `crates/ridelab/tests/data`, the two measured profiles of Šroubek & Šorel shipped with the
+//! tests). Roads: the measured profiles there, resampled linearly to 25 mm,
 //! and synthetic roads of classes A–D with waviness 1.5, 2 and 2.5 at 25 mm, generated up to the
 //! Nyquist frequency (20 cycles/m) so that the short wavelengths the enveloping acts on exist.
 
@@ -30,7 +31,7 @@ fn responses(r: &ridelab::ride::ProfileRide) -> [f64; 5] {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir = std::env::args()
         .nth(1)
-        .unwrap_or_else(|| "../shared/data/profiles".into());
+        .unwrap_or_else(|| concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data").into());
     let mut roads: Vec<(String, Profile)> = Vec::new();
     let mut files: Vec<_> = std::fs::read_dir(&dir)?
         .filter_map(|e| e.ok().map(|e| e.path()))

@@ -18,7 +18,7 @@ pub fn run(report_path: &str) -> anyhow::Result<()> {
     outln!("ridelab demo — rides of three built-in vehicles, ISO 2631-1 comfort and dynamic tyre forces\n")?;
 
     outln!("1. full-car-8dof-sapienza over hump course A (two 43 mm trapezoidal humps 75 m apart),")?;
-    outln!("   parameter set by speed, against the source's first measured series (MODELS.md §4)")?;
+    outln!("   parameter set by speed, against the source's first measured series (docs/validation.md)")?;
     outln!("   ridelab ride full-car-8dof-sapienza --road courses/sapienza-a.toml --speed 20,30,40,50,60,70")?;
     let course = ridelab::road::course::parse_course(SAPIENZA_A, "courses/sapienza-a.toml")?;
     let hump = ridelab::road::course::render(&course, "courses/sapienza-a.toml")?;

@@ -35,15 +35,9 @@ pub struct ReadArgs {
 impl ReadArgs {
     /// The library's reading options; the option values are checked here.
     pub fn options(&self) -> anyhow::Result<ReadOptions> {
-        let unit = |option: &str, value: &Option<String>| {
-            value
-                .as_deref()
-                .map(|u| LengthUnit::parse(u).ok_or_else(|| bad(format!("{option} '{u}': use m, mm, in or ft"))))
-                .transpose()
-        };
         let opt = ReadOptions {
-            unit: unit("--units", &self.units)?,
-            distance_unit: unit("--distance-units", &self.distance_units)?,
+            unit: LengthUnit::from_option("--units", self.units.as_deref())?,
+            distance_unit: LengthUnit::from_option("--distance-units", self.distance_units.as_deref())?,
             resample_m: self.resample,
             bridge_gaps: self.bridge_gaps,
             sentinel: self.sentinel,

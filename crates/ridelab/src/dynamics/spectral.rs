@@ -1,6 +1,7 @@
 //! Frequency-domain (spectral) prediction of the response of a linear vehicle to a random road at
-//! constant speed (METHODS.md §8): with `H_i(f)` the frequency response from the elevation under
-//! wheel i to an output, the wheel-base delays `τ_i = (x_front − x_i)/v`, the road PSD seen in
+//! constant speed (the stationary random response of a linear system, as in D. E. Newland, *An
+//! Introduction to Random Vibrations, Spectral and Wavelet Analysis*): with `H_i(f)` the
+//! frequency response from the elevation under wheel i to an output, the wheel-base delays `τ_i = (x_front − x_i)/v`, the road PSD seen in
 //! time `S(f) = Gd(n = f/v)/v` and the left/right coherence γ of the isotropic road model,
 //!
 //! `S_y(f) = Σ_i Σ_j H_i(f)·conj(H_j(f))·S(f)·ρ_ij(f)·e^{−j2πf(τ_i − τ_j)}`,

@@ -60,6 +60,17 @@ impl LengthUnit {
         }
     }
 
+    /// The unit of an option or manifest key (`spelled` as the user wrote it, e.g. `--units` or
+    /// `units =`), `None` when it was not given.
+    pub fn from_option(spelled: &str, value: Option<&str>) -> Result<Option<Self>, Error> {
+        value
+            .map(|u| {
+                Self::parse(u)
+                    .ok_or_else(|| Error::InvalidRequest(format!("{spelled} '{u}': use m, mm, cm, km, in or ft")))
+            })
+            .transpose()
+    }
+
     /// Parses a unit's symbol or name: `m`, `mm`, `cm`, `km`, `in`, `ft`, and `metres`,
     /// `millimeters`, `inch`, `inches`, `foot`, `feet`, ….
     pub fn parse(s: &str) -> Option<Self> {

@@ -362,18 +362,9 @@ impl Manifest {
 
     /// How the manifest's profile files are read.
     pub fn read_options(&self) -> Result<ReadOptions, Error> {
-        let unit = |key: &str, value: &Option<String>| {
-            value
-                .as_deref()
-                .map(|u| {
-                    LengthUnit::parse(u)
-                        .ok_or_else(|| Error::InvalidRequest(format!("{key} = '{u}': use m, mm, in or ft")))
-                })
-                .transpose()
-        };
         let opt = ReadOptions {
-            unit: unit("units", &self.units)?,
-            distance_unit: unit("distance_units", &self.distance_units)?,
+            unit: LengthUnit::from_option("units =", self.units.as_deref())?,
+            distance_unit: LengthUnit::from_option("distance_units =", self.distance_units.as_deref())?,
             resample_m: self.resample_m,
             bridge_gaps: self.bridge_gaps,
             sentinel: self.sentinel,
