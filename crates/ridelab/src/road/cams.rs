@@ -1,6 +1,6 @@
 //! The tandem elliptical cam enveloping model of Schmeitz (2004, *A semi-empirical
 //! three-dimensional model of the pneumatic tyre rolling over arbitrarily uneven road surfaces*,
-//! PhD thesis, TU Delft), as used by MF-Swift (METHODS.md §4).
+//! PhD thesis, TU Delft), as used by MF-Swift.
 //!
 //! A cam is the lower half of the super-ellipse `(x/a_e)^c_e + (z/b_e)^c_e = 1`; it slides over the
 //! *unfiltered* profile and rests on its highest point:

@@ -1,4 +1,4 @@
-//! Tyre–road contact (enveloping) models applied to a profile (METHODS.md §4): point contact (the
+//! Tyre–road contact (enveloping) models applied to a profile: point contact (the
 //! raw profile), the moving average over a base length (250 mm in the IRI algorithm of
 //! ASTM E1926; 300 mm in LTPP pre-processing and the tyre-contact seed study), and the tandem
 //! elliptical cams of Schmeitz (2004) in [`super::cams`].

@@ -1,6 +1,6 @@
-//! Test courses from TOML (METHODS.md §3): a flat road of a given length and spacing with events
+//! Test courses from TOML: a flat road of a given length and spacing with events
 //! at positions, ISO 8608 random sections and white-noise sections, on both wheel paths or one.
-//! The Sapienza hump courses of MODELS.md §4 are `courses/sapienza-a.toml` and `-b.toml`.
+//! The Sapienza hump courses (docs/models.md) are `courses/sapienza-a.toml` and `-b.toml`.
 //!
 //! ```toml
 //! [course]

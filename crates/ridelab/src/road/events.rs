@@ -1,4 +1,4 @@
-//! Discrete road events (METHODS.md §3): heights above the surrounding road, in m, as a function
+//! Discrete road events: heights above the surrounding road, in m, as a function
 //! of the distance `s` (m) from the start of the event.
 
 use crate::error::Error;

@@ -1,6 +1,7 @@
 //! Batch runs: profiles × vehicles × speeds × contact models → one table of every metric per run
 //! and one per segment, in CSV and Parquet, plus the contact-model study's percentage
-//! differences Δ against point contact (MODELS.md §7) with each road's IRI and ISO 8608 fit.
+//! differences Δ against point contact (the tyre-contact study of docs/validation.md) with each
+//! road's IRI and ISO 8608 fit.
 //!
 //! Resumable: each job (one profile with one vehicle, all its speeds and contact models) writes its
 //! rows to `runs/NNNNNN.json` atomically when it finishes; a rerun skips the jobs whose file is
