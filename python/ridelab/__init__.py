@@ -23,11 +23,14 @@ from ._ridelab import DEFAULT_DT_S, RidelabError, __version__
 
 __all__ = [
     "DEFAULT_DT_S",
+    "BatchFailed",
+    "BatchResult",
     "RidelabError",
     "Road",
     "RideResult",
     "Vehicle",
     "__version__",
+    "batch",
     "comfort",
     "iri",
     "models",
@@ -602,3 +605,6 @@ def iri(profile_m: Any, spacing_m: float, segment_m: float | None = None, start_
         ``start_m``, ``end_m``, ``iri_m_per_km``, ``mri_m_per_km``, ``hri_m_per_km``, ``rn``.
     """
     return _frame(_ridelab.iri(profile_m, float(spacing_m), segment_m, float(start_m)))
+
+
+from ._batch import BatchFailed, BatchResult, batch  # noqa: E402  (uses _frame and _list above)

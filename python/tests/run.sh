@@ -32,8 +32,10 @@ then
 fi
 # The extension, built in release (the tests drive 10 km rides) into the environment.
 VIRTUAL_ENV="$venv" PATH="$venv/bin:$PATH" "$venv/bin/maturin" develop --release --locked --quiet
-# The command-line program the tests compare with, built from this checkout and copied, so that
-# another build in a shared target folder cannot change it under the tests.
-cargo build -p ridelab-cli --locked --quiet
-cp "$target/debug/ridelab" "$venv/bin/ridelab-under-test"
+# The command-line program the tests compare with, built from this checkout (in release, as the
+# extension: the batch oracles run hundreds of rides; the library's build is shared with the
+# extension's) and copied, so that another build in a shared target folder cannot change it
+# under the tests.
+cargo build --release -p ridelab-cli --locked --quiet
+cp "$target/release/ridelab" "$venv/bin/ridelab-under-test"
 RIDELAB_BIN="$venv/bin/ridelab-under-test" "$py" -m pytest python/tests -q -p no:cacheprovider "$@"

@@ -4,6 +4,8 @@
 //! objects from the library's serde serialisation). The package `python/ridelab` wraps these
 //! handles in the documented API (DataFrames, docstrings, pickling).
 
+mod batch;
+
 use numpy::ndarray::{Array2, Array3};
 use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray1};
 use pyo3::create_exception;
@@ -889,6 +891,7 @@ fn _ridelab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<VehicleHandle>()?;
     m.add_class::<RoadHandle>()?;
     m.add_class::<RidesHandle>()?;
+    m.add_class::<batch::BatchHandle>()?;
     m.add_function(wrap_pyfunction!(ride_py, m)?)?;
     m.add_function(wrap_pyfunction!(comfort_py, m)?)?;
     m.add_function(wrap_pyfunction!(weighting_sos, m)?)?;

@@ -2,7 +2,6 @@
 
 use super::args::{Format, FormatArgs, Spelled};
 use super::study::bar;
-use ridelab::Error;
 use ridelab::road::contact::Contact;
 use serde_json::json;
 
@@ -21,9 +20,9 @@ pub struct Args {
     /// Speeds for a CSV manifest or a folder, km/h, comma-separated.
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub speed: Vec<f64>,
-    /// Contact models for a CSV manifest or a folder, comma-separated.
-    #[arg(long, default_value = "point", value_parser = super::args::contact_list)]
-    pub contact: Spelled<Vec<Contact>>,
+    /// Contact models for a CSV manifest or a folder, comma-separated [default: point].
+    #[arg(long, value_parser = super::args::contact_list)]
+    pub contact: Option<Spelled<Vec<Contact>>>,
     /// Segment length for a CSV manifest or a folder, m.
     #[arg(long, allow_negative_numbers = true)]
     pub segment: Option<f64>,
@@ -33,32 +32,20 @@ pub struct Args {
 
 /// Runs or resumes `ridelab batch`.
 pub fn batch(a: &Args) -> anyhow::Result<()> {
-    use ridelab::study::batch::{Manifest, run_batch};
-    let (manifest, out, format) = (a.manifest.as_str(), a.out.as_str(), a.output.format);
-    let (vehicles, speeds_kmh, segment_m) = (&a.vehicle, &a.speed, a.segment);
-    let path = std::path::Path::new(manifest);
-    // The manifest takes the models as spelled; the parser has checked them.
-    let contacts = Contact::split_list(&a.contact.text);
-    let (m, base) = if path.is_dir() || manifest.ends_with(".csv") {
-        let (mut m, base) = if path.is_dir() {
-            let m = Manifest::for_folder(manifest, vehicles.clone(), speeds_kmh.clone(), contacts);
-            m.validate(path)?;
-            (m, std::path::PathBuf::new())
-        } else {
-            Manifest::read_csv(path, vehicles.clone(), speeds_kmh.clone(), contacts)?
-        };
-        m.segment_m = segment_m;
-        m.validate(path)?;
-        (m, base)
-    } else {
-        if !vehicles.is_empty() || !speeds_kmh.is_empty() || segment_m.is_some() {
-            return Err(Error::InvalidRequest(format!(
-                "{manifest}: a TOML manifest gives vehicles, speeds and segments itself; drop --vehicle/--speed/--segment"
-            ))
-            .into());
-        }
-        Manifest::read(path)?
+    use ridelab::study::batch::{Manifest, ManifestOptions, run_batch};
+    let (out, format) = (a.out.as_str(), a.output.format);
+    let given = ManifestOptions {
+        vehicles: a.vehicle.clone(),
+        speeds_kmh: a.speed.clone(),
+        // The manifest takes the models as spelled; the parser has checked them.
+        contacts: a
+            .contact
+            .as_ref()
+            .map(|c| Contact::split_list(&c.text))
+            .unwrap_or_default(),
+        segment_m: a.segment,
     };
+    let (m, base) = Manifest::open(std::path::Path::new(&a.manifest), given)?;
     let progress = bar(0, "jobs");
     let started = std::time::Instant::now();
     let report = |done: usize, total: usize| {

@@ -141,6 +141,20 @@ impl RoadSource {
     }
 }
 
+/// What a folder or a CSV manifest takes from its caller ([`Manifest::open`]): vehicles, speeds
+/// (km/h), contact models as spelled (none: point contact) and the segment length (m).
+#[derive(Debug, Clone, Default)]
+pub struct ManifestOptions {
+    /// Built-in vehicle names or model files.
+    pub vehicles: Vec<String>,
+    /// Speeds, km/h.
+    pub speeds_kmh: Vec<f64>,
+    /// Contact models as spelled (`point`, `average:0.25`, …).
+    pub contacts: Vec<String>,
+    /// Segment length for the per-segment table, m.
+    pub segment_m: Option<f64>,
+}
+
 /// One job: a road with a vehicle.
 #[derive(Debug, Clone)]
 pub struct Job {
@@ -270,6 +284,43 @@ impl Manifest {
         m.check(path)?;
         let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Ok((m, base))
+    }
+
+    /// The manifest at `path` in any of its three forms: a folder of profiles, a CSV manifest
+    /// (`.csv`; see [`read_csv`](Manifest::read_csv)) — both with the vehicles, speeds, contact
+    /// models (as spelled) and segment length given here — or a TOML manifest, which gives
+    /// those itself (giving any of them here is refused, so nothing is silently ignored). With
+    /// the folder the paths of the manifest are relative to.
+    pub fn open(path: &Path, given: ManifestOptions) -> Result<(Self, PathBuf), Error> {
+        let shown = path.display();
+        if path.is_dir() || path.extension().is_some_and(|e| e == "csv") {
+            let contacts = if given.contacts.is_empty() {
+                default_contacts()
+            } else {
+                given.contacts
+            };
+            let (mut m, base) = if path.is_dir() {
+                let m = Manifest::for_folder(&path.to_string_lossy(), given.vehicles, given.speeds_kmh, contacts);
+                (m, PathBuf::new())
+            } else {
+                Manifest::read_csv(path, given.vehicles, given.speeds_kmh, contacts)?
+            };
+            m.segment_m = given.segment_m;
+            m.check(path)?;
+            Ok((m, base))
+        } else {
+            if !given.vehicles.is_empty()
+                || !given.speeds_kmh.is_empty()
+                || !given.contacts.is_empty()
+                || given.segment_m.is_some()
+            {
+                return Err(Error::InvalidRequest(format!(
+                    "{shown}: a TOML manifest gives its vehicles, speeds, contact models and segment length itself; \
+                     give them for a folder or a CSV manifest only"
+                )));
+            }
+            Manifest::read(path)
+        }
     }
 
     /// Checks a manifest built from command-line options.
@@ -477,6 +528,8 @@ pub struct BatchSummary {
     pub written: Vec<PathBuf>,
     /// Warnings of the jobs' roads: (job, warning).
     pub warnings: Vec<(String, String)>,
+    /// The tables written (`runs`, `segments`, `deltas`; those with rows), as written.
+    pub tables: Vec<(String, Table)>,
 }
 
 /// A finished job as stored in `runs/`.
@@ -673,105 +726,189 @@ fn delta_rows(runs: &[Vec<(String, serde_json::Value)>], reference: &str) -> Vec
     out
 }
 
-/// Runs (or resumes) a batch into `out_dir`; `progress(done, total)` after each job.
+/// A batch over one output folder, in the three steps a distributed run needs apart: [`prepare`]
+/// (the folder and each job's key), [`run_job`] (one job, into its job file; any process that
+/// sees the inputs and the folder can run it) and [`assemble`] (the tables from the job files).
+/// [`run_batch`] does the three in one process; the Python package's `ridelab.dask.run_batch`
+/// runs each job as a task on a Dask cluster. A job's file is written atomically and carries its
+/// key, so a job run twice (a worker that died after writing) leaves one file and one row set.
+///
+/// [`prepare`]: Batch::prepare
+/// [`run_job`]: Batch::run_job
+/// [`assemble`]: Batch::assemble
+#[derive(Debug, Clone)]
+pub struct Batch {
+    manifest: Manifest,
+    jobs: Vec<Job>,
+    out_dir: PathBuf,
+}
+
+impl Batch {
+    /// The batch of `manifest` (its paths relative to `base`) into `out_dir`: lists the jobs and
+    /// checks their number, touching nothing on disk.
+    pub fn new(manifest: &Manifest, base: &Path, out_dir: &Path) -> Result<Self, Error> {
+        let jobs = manifest.jobs(base)?;
+        if jobs.is_empty() {
+            return Err(Error::InvalidRequest(format!(
+                "no jobs: the manifest's roads ({}) hold no profile",
+                manifest.profile_dirs.join(", ")
+            )));
+        }
+        crate::limits::batch_jobs(jobs.len() as f64, "batch")?;
+        Ok(Batch {
+            manifest: manifest.clone(),
+            jobs,
+            out_dir: out_dir.to_path_buf(),
+        })
+    }
+
+    /// The jobs, in table order.
+    pub fn jobs(&self) -> &[Job] {
+        &self.jobs
+    }
+
+    /// Job `index`'s name in the tables' messages: `ROAD with VEHICLE`.
+    pub fn job_name(&self, index: usize) -> String {
+        let job = &self.jobs[index];
+        format!("{} with {}", job.road.name(), job.vehicle)
+    }
+
+    fn runs_dir(&self) -> PathBuf {
+        self.out_dir.join("runs")
+    }
+
+    fn job_path(&self, index: usize) -> PathBuf {
+        self.runs_dir().join(format!("{index:06}.json"))
+    }
+
+    /// Creates the output folders, removes the temporaries of an earlier run that was killed
+    /// mid-write, and returns every job's key (what its result depends on: the inputs' contents
+    /// and the settings; see [`Job`]), computed on all cores.
+    pub fn prepare(&self) -> Result<Vec<String>, Error> {
+        let runs_dir = self.runs_dir();
+        std::fs::create_dir_all(&runs_dir)
+            .map_err(|e| Error::io(format!("{}: cannot create", runs_dir.display()), e))?;
+        crate::report::output::clean_stale_temporaries(&runs_dir);
+        crate::report::output::clean_stale_temporaries(&self.out_dir);
+        Ok(self.jobs.par_iter().map(|j| j.key(&self.manifest)).collect())
+    }
+
+    /// Whether job `index` finished before with `key` (and need not run again). A failed job is
+    /// run again: its failure may have been the environment's (a missing file since restored).
+    pub fn is_finished(&self, index: usize, key: &str) -> bool {
+        finished_job(&self.job_path(index), key)
+    }
+
+    /// Runs job `index` and writes its job file (atomically) under `key`. A road or model error
+    /// is the job's result (recorded in the file and later in `failures.csv`), not an error
+    /// here; only failing to write the file is.
+    pub fn run_job(&self, index: usize, key: &str) -> Result<(), Error> {
+        let job = self.jobs.get(index).ok_or_else(|| {
+            Error::InvalidRequest(format!("batch job {index}: the manifest has {} jobs", self.jobs.len()))
+        })?;
+        let file = run_job(job, key, &self.manifest).unwrap_or_else(|e| JobFile {
+            key: key.to_string(),
+            runs: Vec::new(),
+            segments: Vec::new(),
+            error: Some(e.to_string()),
+            warnings: Vec::new(),
+        });
+        let text = serde_json::to_string(&file).map_err(|e| Error::output(format!("batch job {index}"), e))?;
+        crate::report::output::write_output_in_cleaned_folder(&self.job_path(index), text.as_bytes())
+    }
+
+    /// Assembles the runs, segments and deltas tables from the job files, in job order, and
+    /// writes them (CSV and, with the `parquet` feature, Parquet) and `failures.csv`
+    /// atomically. `keys` are [`prepare`](Batch::prepare)'s; `ran` is how many jobs ran now
+    /// (for the summary). Every job's file must be there with its key.
+    pub fn assemble(&self, keys: &[String], ran: usize) -> Result<BatchSummary, Error> {
+        if keys.len() != self.jobs.len() {
+            return Err(Error::InvalidRequest(format!(
+                "batch: {} keys for {} jobs",
+                keys.len(),
+                self.jobs.len()
+            )));
+        }
+        let mut runs = Vec::new();
+        let mut segments = Vec::new();
+        let mut failed = Vec::new();
+        let mut warnings = Vec::new();
+        for (i, key) in keys.iter().enumerate() {
+            let f = read_job(&self.job_path(i), key).ok_or_else(|| {
+                Error::output(
+                    format!("batch job {i}"),
+                    "its result file is missing or unreadable after the run",
+                )
+            })?;
+            let name = self.job_name(i);
+            if let Some(e) = f.error {
+                failed.push((name.clone(), e));
+            }
+            warnings.extend(f.warnings.into_iter().map(|w| (name.clone(), w)));
+            runs.extend(f.runs);
+            segments.extend(f.segments);
+        }
+        let n_runs = runs.len();
+        let mut written = Vec::new();
+        let mut tables = Vec::new();
+        for (name, rows) in [
+            ("runs", &runs),
+            ("segments", &segments),
+            ("deltas", &delta_rows(&runs, &self.manifest.contacts[0])),
+        ] {
+            if rows.is_empty() {
+                continue;
+            }
+            let t = rows_table(rows);
+            for format in [TableFormat::Csv, TableFormat::Parquet] {
+                #[cfg(not(feature = "parquet"))]
+                if format == TableFormat::Parquet {
+                    continue;
+                }
+                let path = self.out_dir.join(format!("{name}.{}", format.extension()));
+                t.write(&path, format)?;
+                written.push(path);
+            }
+            tables.push((name.to_string(), t));
+        }
+        let mut fails = String::from("job,error\n");
+        for (j, e) in &failed {
+            fails += &format!("\"{}\",\"{}\"\n", j.replace('"', "'"), e.replace('"', "'"));
+        }
+        let failures = self.out_dir.join("failures.csv");
+        crate::report::write_output(&failures, fails.as_bytes())?;
+        written.push(failures);
+        Ok(BatchSummary {
+            jobs: self.jobs.len(),
+            ran,
+            skipped: self.jobs.len() - ran,
+            failed,
+            runs: n_runs,
+            written,
+            warnings,
+            tables,
+        })
+    }
+}
+
+/// Runs (or resumes) a batch into `out_dir` on all cores; `progress(done, total)` after each job.
 pub fn run_batch(
     manifest: &Manifest,
     base: &Path,
     out_dir: &Path,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<BatchSummary, Error> {
-    let jobs = manifest.jobs(base)?;
-    if jobs.is_empty() {
-        return Err(Error::InvalidRequest(format!(
-            "no jobs: the manifest's roads ({}) hold no profile",
-            manifest.profile_dirs.join(", ")
-        )));
-    }
-    crate::limits::batch_jobs(jobs.len() as f64, "batch")?;
-    let runs_dir = out_dir.join("runs");
-    std::fs::create_dir_all(&runs_dir).map_err(|e| Error::io(format!("{}: cannot create", runs_dir.display()), e))?;
-    // Temporaries of an earlier run that was killed mid-write.
-    crate::report::output::clean_stale_temporaries(&runs_dir);
-    crate::report::output::clean_stale_temporaries(out_dir);
-    let path_of = |i: usize| runs_dir.join(format!("{i:06}.json"));
-    // Keys hash the inputs' contents: compute each once.
-    let keys: Vec<String> = jobs.par_iter().map(|j| j.key(manifest)).collect();
-    let todo: Vec<usize> = (0..jobs.len())
-        .filter(|&i| !finished_job(&path_of(i), &keys[i]))
-        .collect();
-    let skipped = jobs.len() - todo.len();
-    let done = std::sync::atomic::AtomicUsize::new(skipped);
-    progress(skipped, jobs.len());
+    let batch = Batch::new(manifest, base, out_dir)?;
+    let keys = batch.prepare()?;
+    let total = keys.len();
+    let todo: Vec<usize> = (0..total).filter(|&i| !batch.is_finished(i, &keys[i])).collect();
+    let done = std::sync::atomic::AtomicUsize::new(total - todo.len());
+    progress(total - todo.len(), total);
     todo.par_iter().try_for_each(|&i| -> Result<(), Error> {
-        let job = &jobs[i];
-        let file = run_job(job, &keys[i], manifest).unwrap_or_else(|e| JobFile {
-            key: keys[i].clone(),
-            runs: Vec::new(),
-            segments: Vec::new(),
-            error: Some(e.to_string()),
-            warnings: Vec::new(),
-        });
-        let text = serde_json::to_string(&file).map_err(|e| Error::output(format!("batch job {i}"), e))?;
-        crate::report::output::write_output_in_cleaned_folder(&path_of(i), text.as_bytes())?;
+        batch.run_job(i, &keys[i])?;
         let n = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
-        progress(n, jobs.len());
+        progress(n, total);
         Ok(())
     })?;
-    // Assemble the tables in job order.
-    let mut runs = Vec::new();
-    let mut segments = Vec::new();
-    let mut failed = Vec::new();
-    let mut warnings = Vec::new();
-    for (i, job) in jobs.iter().enumerate() {
-        let f = read_job(&path_of(i), &keys[i]).ok_or_else(|| {
-            Error::output(
-                format!("batch job {i}"),
-                "its result file is missing or unreadable after the run",
-            )
-        })?;
-        let name = format!("{} with {}", job.road.name(), job.vehicle);
-        if let Some(e) = f.error {
-            failed.push((name.clone(), e));
-        }
-        warnings.extend(f.warnings.into_iter().map(|w| (name.clone(), w)));
-        runs.extend(f.runs);
-        segments.extend(f.segments);
-    }
-    let n_runs = runs.len();
-    let mut tables = Vec::new();
-    for (name, rows) in [
-        ("runs", &runs),
-        ("segments", &segments),
-        ("deltas", &delta_rows(&runs, &manifest.contacts[0])),
-    ] {
-        if rows.is_empty() {
-            continue;
-        }
-        let t = rows_table(rows);
-        for format in [TableFormat::Csv, TableFormat::Parquet] {
-            #[cfg(not(feature = "parquet"))]
-            if format == TableFormat::Parquet {
-                continue;
-            }
-            let path = out_dir.join(format!("{name}.{}", format.extension()));
-            t.write(&path, format)?;
-            tables.push(path);
-        }
-    }
-    let mut fails = String::from("job,error\n");
-    for (j, e) in &failed {
-        fails += &format!("\"{}\",\"{}\"\n", j.replace('"', "'"), e.replace('"', "'"));
-    }
-    let failures = out_dir.join("failures.csv");
-    crate::report::write_output(&failures, fails.as_bytes())?;
-    tables.push(failures);
-    Ok(BatchSummary {
-        jobs: jobs.len(),
-        ran: todo.len(),
-        skipped,
-        failed,
-        runs: n_runs,
-        written: tables,
-        warnings,
-    })
+    batch.assemble(&keys, todo.len())
 }
