@@ -433,6 +433,18 @@ class RideResult:
         return _frame(_rows(self.runs, "working_space"))
 
     @property
+    def stops(self):
+        """Every bump and rebound stop when the nonlinear model ran: ``element``, ``side``,
+        ``clearance_m``, ``engagements``, ``engaged_s``, ``peak_force_n`` (empty otherwise)."""
+        return _frame(_rows([r for r in self.runs if "stops" in r], "stops"))
+
+    @property
+    def dampers(self):
+        """Every bilinear or tabulated damper when the nonlinear model ran: ``element``,
+        ``peak_compression_force_n``, ``peak_rebound_force_n`` (magnitudes; empty otherwise)."""
+        return _frame(_rows([r for r in self.runs if "dampers" in r], "dampers"))
+
+    @property
     def segments(self):
         """Per road segment (``segment_m``): ``start_m``, ``end_m``, ``covered_m``, the road's
         ``iri_left_m_per_km``, ``iri_right_m_per_km``, ``mri_m_per_km``, then

@@ -36,6 +36,32 @@ def _numbers(a, b, path=""):
         assert a == b, path
 
 
+def test_a_nonlinear_ride_equals_the_cli_with_its_stops_and_dampers(cli, tmp_path):
+    # The example quarter car with a tabulated asymmetric damper and stops, over a 6 cm step:
+    # the stops and dampers tables from Python are the CLI's JSON, value for value.
+    text = MODEL.read_text()
+    assert "damping_n_s_m = 1500.0" in text
+    text = text.replace(
+        "damping_n_s_m = 1500.0",
+        "damping_table = [[-1.0, -1800.0], [-0.2, -400.0], [0.0, 0.0], [0.3, 180.0], [1.5, 400.0]]\n"
+        "stops = { compression_m = 0.03, rebound_m = 0.04, stiffness_n_m = 2e5, damping_n_s_m = 300.0 }",
+        1,
+    )
+    model = tmp_path / "nonlinear.toml"
+    model.write_text(text)
+    doc = json.loads(cli("ride", str(model), "--bump", "step:0.06", "--speed", "30", "--format", "json"))
+    result = ridelab.ride(str(model), "step:0.06", speed_kmh=30)
+    mine, theirs = result.runs[0], doc["runs"][0]
+    assert any("nonlinear model ran" in w for w in mine["warnings"])
+    for key in ("stops", "dampers", "seats", "outputs"):
+        for path, x, y in _numbers(mine[key], theirs[key], key):
+            assert x == y or abs(x - y) <= 1e-12 * max(1.0, abs(y)), path
+    stops = result.stops
+    assert list(stops["side"]) == ["compression", "rebound"]
+    assert (stops["engagements"] >= 1).any() and (stops["peak_force_n"] > 0).any()
+    assert (result.dampers[["peak_compression_force_n", "peak_rebound_force_n"]].to_numpy() > 0).all()
+
+
 def test_ride_equals_the_cli(cli):
     args = ["--road", str(PROFILE), "--speed", "60,80", "--contact", "point,average", "--segment", "100"]
     doc = json.loads(cli("ride", str(MODEL), *args, "--format", "json"))

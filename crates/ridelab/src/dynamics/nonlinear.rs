@@ -145,6 +145,13 @@ pub enum Law {
         /// Damping, N·s/m (≥ 0).
         damping_n_s_m: f64,
     },
+    /// Tabulated damper: force of the deflection rate by linear interpolation in
+    /// `[(velocity_m_s, force_n)]`, both strictly increasing and through zero, linear beyond the
+    /// ends. Regime `i`: segment `i` (between points `i` and `i + 1`).
+    DamperTable {
+        /// `(velocity_m_s, force_n)` points, at least two.
+        points: Vec<(f64, f64)>,
+    },
     /// Progressive spring: force of the total deflection by linear interpolation in
     /// `[(deflection_m, force_n)]`, both strictly increasing, linear beyond the ends with the end
     /// segments' slopes. Regime `i`: segment `i` (between points `i` and `i + 1`).
@@ -158,7 +165,7 @@ impl Law {
     /// Number of regimes.
     pub fn n_regimes(&self) -> usize {
         match self {
-            Law::SpringTable { points } => points.len().saturating_sub(1).max(1),
+            Law::SpringTable { points } | Law::DamperTable { points } => points.len().saturating_sub(1).max(1),
             _ => 2,
         }
     }
@@ -168,7 +175,7 @@ impl Law {
         match self {
             Law::Contact { .. } | Law::Stop { .. } => if r == 0 { "free" } else { "engaged" }.into(),
             Law::BilinearDamper { .. } => if r == 0 { "compression" } else { "rebound" }.into(),
-            Law::SpringTable { .. } => format!("segment {r}"),
+            Law::SpringTable { .. } | Law::DamperTable { .. } => format!("segment {r}"),
         }
     }
 
@@ -222,6 +229,12 @@ impl Law {
                 let k = (f1 - f0) / (x1 - x0);
                 (f0 - k * x0, k, 0.0)
             }
+            Law::DamperTable { points } => {
+                let (v0, f0) = points[r];
+                let (v1, f1) = points[r + 1];
+                let c = (f1 - f0) / (v1 - v0);
+                (f0 - c * v0, 0.0, c)
+            }
             _ => unreachable!("unilateral laws handled above"),
         }
     }
@@ -233,14 +246,8 @@ impl Law {
         }
         match self {
             Law::BilinearDamper { .. } => usize::from(v_m_s < 0.0),
-            Law::SpringTable { points } => {
-                let nseg = points.len() - 1;
-                let mut i = 0;
-                while i + 1 < nseg && d_m >= points[i + 1].0 {
-                    i += 1;
-                }
-                i
-            }
+            Law::SpringTable { points } => Self::table_segment(points, d_m),
+            Law::DamperTable { points } => Self::table_segment(points, v_m_s),
             _ => unreachable!("unilateral laws handled above"),
         }
     }
@@ -264,8 +271,23 @@ impl Law {
                 let (lower, upper) = Self::table_margins(points, r, d_m);
                 lower.min(upper)
             }
+            Law::DamperTable { points } => {
+                let (lower, upper) = Self::table_margins(points, r, v_m_s);
+                lower.min(upper)
+            }
             _ => unreachable!("unilateral laws handled above"),
         }
+    }
+
+    /// The segment of a table holding `x` (below the first breakpoint: 0; beyond the last: the
+    /// last).
+    fn table_segment(points: &[(f64, f64)], x: f64) -> usize {
+        let nseg = points.len() - 1;
+        let mut i = 0;
+        while i + 1 < nseg && x >= points[i + 1].0 {
+            i += 1;
+        }
+        i
     }
 
     fn table_margins(points: &[(f64, f64)], r: usize, d_m: f64) -> (f64, f64) {
@@ -280,12 +302,14 @@ impl Law {
     }
 
     /// The regime across the boundary of `r` nearest to `(δ, δ̇)`.
-    fn across(&self, r: usize, d_m: f64) -> usize {
+    fn across(&self, r: usize, d_m: f64, v_m_s: f64) -> usize {
+        let nearer = |points: &[(f64, f64)], x: f64| {
+            let (lower, upper) = Self::table_margins(points, r, x);
+            if lower < upper { r - 1 } else { r + 1 }
+        };
         match self {
-            Law::SpringTable { points } => {
-                let (lower, upper) = Self::table_margins(points, r, d_m);
-                if lower < upper { r - 1 } else { r + 1 }
-            }
+            Law::SpringTable { points } => nearer(points, d_m),
+            Law::DamperTable { points } => nearer(points, v_m_s),
             _ => 1 - r,
         }
     }
@@ -336,6 +360,27 @@ impl Law {
                 positive("clearance_m", *clearance_m)?;
                 positive("stiffness_n_m", *stiffness_n_m)?;
                 non_negative("damping_n_s_m", *damping_n_s_m)
+            }
+            Law::DamperTable { points } => {
+                if points.len() < 2 {
+                    return Err(format!(
+                        "a damper table needs at least two points, not {}",
+                        points.len()
+                    ));
+                }
+                if let Some((v, f)) = points.iter().find(|(v, f)| !(v.is_finite() && f.is_finite())) {
+                    return Err(format!("table point ({v} m/s, {f} N) is not finite"));
+                }
+                for w in points.windows(2) {
+                    if w[1].0 <= w[0].0 || w[1].1 <= w[0].1 {
+                        return Err(format!(
+                            "table points ({} m/s, {} N) and ({} m/s, {} N): velocity and force must both \
+                             increase strictly",
+                            w[0].0, w[0].1, w[1].0, w[1].1
+                        ));
+                    }
+                }
+                Ok(())
             }
             Law::SpringTable { points } => {
                 if points.len() < 2 {
@@ -960,7 +1005,7 @@ impl Solver {
     fn switch(&self, j: usize, regimes: &mut [usize], at: &End, time_s: f64, stats: &mut RunStats) {
         let el = &self.elements[j];
         let d = el.static_deflection_m + at.e[j];
-        let to = el.law.across(regimes[j], d);
+        let to = el.law.across(regimes[j], d, at.v[j]);
         stats.events.push(Event {
             time_s,
             element: j,
@@ -1106,6 +1151,8 @@ pub struct Origin {
 ///   (`δ₀ = 0`), held at the element's stiffness (the table's slope at the static point);
 /// - bilinear `damping_n_s_m`: [`Law::BilinearDamper`], held at the element's damping (the mean
 ///   of the two rates);
+/// - `damping_table`: [`Law::DamperTable`], held at the element's damping (the table's slope at
+///   zero velocity);
 /// - `stops`: one [`Law::Stop`] per clearance (`δ₀ = 0`: clearances from static equilibrium),
 ///   held at zero (the linear model has no stops).
 ///
@@ -1180,6 +1227,18 @@ pub fn from_vehicle(vehicle: &Vehicle, asm: &Assembly) -> (Vec<Element>, Vec<Ori
                     compression_n_s_m,
                     rebound_n_s_m,
                 },
+                HeldLaw {
+                    stiffness_n_m: 0.0,
+                    damping_n_s_m: el.damping_n_s_m,
+                },
+                0.0,
+                Role::Damper,
+            );
+        }
+        if let Some(points) = &nl.damping_table {
+            push(
+                "damper table",
+                Law::DamperTable { points: points.clone() },
                 HeldLaw {
                     stiffness_n_m: 0.0,
                     damping_n_s_m: el.damping_n_s_m,
@@ -1804,6 +1863,95 @@ mod tests {
     }
 
     #[test]
+    fn a_damper_table_of_two_rates_is_the_bilinear_damper() {
+        // The same law written as a table through (0, 0): the same events and the same
+        // trajectory (the regimes are numbered differently; the margins are the same ±δ̇).
+        let (c_c, c_r) = (0.6, 1.8);
+        let (ss, damper) = asymmetric(c_c, c_r);
+        let mut table = damper.clone();
+        table.law = Law::DamperTable {
+            points: vec![(-1.0, -c_r), (0.0, 0.0), (1.0, c_c)],
+        };
+        let (a, ea) = run(
+            &Solver::new(&ss, vec![damper], 5e-4).unwrap(),
+            &[0.01, 0.0],
+            5_000,
+            |_| 0.0,
+        );
+        let (b, eb) = run(
+            &Solver::new(&ss, vec![table], 5e-4).unwrap(),
+            &[0.01, 0.0],
+            5_000,
+            |_| 0.0,
+        );
+        assert!(ea.events.len() >= 5);
+        assert_eq!(ea.events.len(), eb.events.len());
+        for (x, y) in ea.events.iter().zip(&eb.events) {
+            assert!((x.time_s - y.time_s).abs() < 1e-12, "{x:?} {y:?}");
+        }
+        let worst = a
+            .states
+            .iter()
+            .zip(&b.states)
+            .flat_map(|(x, y)| x.iter().zip(y).map(|(p, q)| (p - q).abs()))
+            .fold(0.0f64, f64::max);
+        assert!(worst <= 1e-12 * 0.01, "largest difference {worst:e}");
+    }
+
+    #[test]
+    fn a_damper_table_with_blow_off_knees_loses_the_energy_it_dissipates() {
+        // Rebound 1.8 N·s/m up to 0.1 m/s, 0.5 beyond; compression 0.6 up to 0.1 m/s, 0.2 beyond
+        // (the blow-off knees). The free decay from 0.08 m reaches about 0.5 m/s, so the knees are
+        // crossed; E = ½(ẋ² + kx²) must fall by ∫ f(ẋ)ẋ dt (Simpson's rule on the grid), and the
+        // force held + deviation must be the table's at every sample.
+        let k = (2.0 * PI).powi(2);
+        let (ss, mut damper) = asymmetric(0.6, 1.8);
+        damper.law = Law::DamperTable {
+            points: vec![
+                (-1.0, -0.18 - 0.9 * 0.5),
+                (-0.1, -0.18),
+                (0.0, 0.0),
+                (0.1, 0.06),
+                (1.0, 0.06 + 0.9 * 0.2),
+            ],
+        };
+        let law = damper.law.clone();
+        let dt = 1e-4;
+        let solver = Solver::new(&ss, vec![damper], dt).unwrap();
+        let (traj, stats) = run(&solver, &[0.08, 0.0], 20_001, |_| 0.0);
+        let force: Vec<f64> = traj
+            .states
+            .iter()
+            .zip(&traj.deviation_n)
+            .map(|(s, f)| 0.6 * s[1] + f[0])
+            .collect();
+        for (s, f) in traj.states.iter().zip(&force) {
+            assert!((f - law.force_n(0.0, s[1])).abs() < 1e-9, "{f} at {} m/s", s[1]);
+        }
+        let knees = stats
+            .events
+            .iter()
+            .filter(|e| (e.rate_m_s.abs() - 0.1).abs() < 1e-6)
+            .count();
+        assert!(knees >= 4, "{:?}", stats.events);
+        let power: Vec<f64> = traj.states.iter().zip(&force).map(|(s, f)| f * s[1]).collect();
+        let n = power.len() - 1;
+        let simpson = dt / 3.0
+            * (power[0]
+                + power[n]
+                + (1..n)
+                    .map(|i| if i % 2 == 1 { 4.0 } else { 2.0 } * power[i])
+                    .sum::<f64>());
+        let energy = |s: &[f64]| 0.5 * (s[1] * s[1] + k * s[0] * s[0]);
+        let lost = energy(&traj.states[0]) - energy(&traj.states[n]);
+        let error = rel(lost, simpson);
+        eprintln!(
+            "damper table: lost {lost:.9} J, dissipated {simpson:.9} J, relative error {error:.1e}; {knees} knee events"
+        );
+        assert!(error < 1e-6);
+    }
+
+    #[test]
     fn the_laws_are_their_definitions() {
         let contact = Law::Contact {
             stiffness_n_m: 1e5,
@@ -1859,6 +2007,12 @@ mod tests {
                     points: vec![(0.0, 0.0)],
                 },
                 "two points",
+            ),
+            (
+                Law::DamperTable {
+                    points: vec![(-1.0, -500.0), (0.0, 0.0), (1.0, -100.0)],
+                },
+                "increase strictly",
             ),
             (
                 Law::Stop {

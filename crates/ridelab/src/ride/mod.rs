@@ -40,8 +40,8 @@ pub use grid::{
 pub use plan::{Job, Plan, Road, SetRule};
 pub use request::{DEFAULT_DT_S, Record, Request};
 pub use result::{
-    AxleResult, ContactResult, OutputStats, Ride, SeatResult, SegmentResult, SegmentSeat, SegmentTyre, Series,
-    TyreResult, WorkingSpace,
+    AxleResult, ContactResult, DamperResult, OutputStats, Ride, SeatResult, SegmentResult, SegmentSeat, SegmentTyre,
+    Series, StopResult, TyreResult, WorkingSpace,
 };
 
 use crate::dynamics::StateSpace;
@@ -106,7 +106,7 @@ pub fn run(request: &Request) -> Result<Ride, Error> {
     let outcome = if vehicle.is_nonlinear() && !linear {
         let outcome = nonlinear::drive(vehicle, &asm, &ss, elevation, v, duration_s, dt_s, &mut sink)?;
         warnings.push(format!(
-            "the nonlinear model ran (lift-off, stops, spring tables, bilinear dampers): {} events, {} of {} steps \
+            "the nonlinear model ran (lift-off, stops, spring tables, bilinear or tabulated dampers): {} events, {} of {} steps \
              active; --linear forces the linear one",
             outcome.stats.events.len(),
             outcome.stats.active_steps,
@@ -155,6 +155,10 @@ pub fn run(request: &Request) -> Result<Ride, Error> {
         .collect();
     let axles = summary::axle_results(vehicle, &asm.static_tyre_force_n, &tyre_series);
     let working_space = summary::working_space(vehicle, summary);
+    let (stops, dampers) = outcome
+        .as_ref()
+        .map(|o| nonlinear::element_results(vehicle, o))
+        .unwrap_or_default();
     let segments = match segment_m {
         None => Vec::new(),
         Some(seg) => {
@@ -199,6 +203,8 @@ pub fn run(request: &Request) -> Result<Ride, Error> {
         working_space,
         outputs,
         segments,
+        stops,
+        dampers,
         series,
     })
 }

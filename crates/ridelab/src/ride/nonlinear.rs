@@ -11,8 +11,8 @@
 //! read the state only (`H` = 0 there). `u̇` is the central difference, as in the linear
 //! recursion, so a model whose laws stay linear gives the linear outputs.
 
-use super::result::ContactResult;
-use crate::dynamics::nonlinear::{NonlinearSink, Origin, Role, RunStats, Solver, from_vehicle};
+use super::result::{ContactResult, DamperResult, StopResult};
+use crate::dynamics::nonlinear::{Law, NonlinearSink, Origin, Role, RunStats, Solver, StopSide, from_vehicle};
 use crate::dynamics::{FnInput, OutputSink, StateSpace};
 use crate::error::Error;
 use crate::vehicle::model::Quantity;
@@ -27,6 +27,11 @@ pub(super) struct Outcome {
     pub origins: Vec<Origin>,
     /// Duration of the run, s (last sample's time).
     pub duration_s: f64,
+    /// Each solver element's law, for the results.
+    pub laws: Vec<Law>,
+    /// Each solver element's largest and smallest force on the grid, N: a stop's force (its
+    /// deviation: the linear model has no stop), a damper's held force plus its deviation.
+    pub force_range_n: Vec<(f64, f64)>,
 }
 
 /// Drives `vehicle` over `road(x, wheel)` as [`super::grid::drive`] does, with its nonlinear
@@ -60,6 +65,20 @@ where
             }
         }
     }
+    // A damper's rate δ̇ = (DA)s + (DB₀)u + E u̇ and held damping, to report its force.
+    let rates: Vec<Option<Rate>> = elements
+        .iter()
+        .zip(&origins)
+        .map(|(el, o)| {
+            (o.role == Role::Damper).then(|| Rate {
+                per_state: ss.a.tr_mul(&el.deflection_per_state),
+                per_input: ss.b0.tr_mul(&el.deflection_per_state),
+                per_input_rate: el.deflection_per_input.clone(),
+                held_n_s_m: el.held.damping_n_s_m,
+            })
+        })
+        .collect();
+    let laws: Vec<Law> = elements.iter().map(|e| e.law.clone()).collect();
     let solver = Solver::new(ss, elements, dt_s)?;
     let front = vehicle.wheels.iter().map(|w| w.x_m).fold(f64::NEG_INFINITY, f64::max);
     let offsets: Vec<f64> = vehicle.wheels.iter().map(|w| front - w.x_m).collect();
@@ -85,6 +104,8 @@ where
         u_prev: vec![0.0; nu],
         u_next: vec![0.0; nu],
         y: DVector::zeros(ny),
+        force_range_n: vec![(f64::NEG_INFINITY, f64::INFINITY); rates.len()],
+        rates,
         sink,
     };
     let stats = solver.run(&s0, &mut input, &mut adapter)?;
@@ -92,10 +113,21 @@ where
         stats,
         origins,
         duration_s: (n_steps - 1) as f64 * dt_s,
+        laws,
+        force_range_n: adapter.force_range_n,
     })
 }
 
-/// `y = C s + D₀ u + D₁ u̇ + H Δf` at every grid point (module docs), to an output sink.
+/// The deflection rate of a damper law, `δ̇ = (DA)s + (DB₀)u + E u̇`, and its held damping.
+struct Rate {
+    per_state: DVector<f64>,
+    per_input: DVector<f64>,
+    per_input_rate: DVector<f64>,
+    held_n_s_m: f64,
+}
+
+/// `y = C s + D₀ u + D₁ u̇ + H Δf` at every grid point (module docs), to an output sink, and the
+/// range of every element's force.
 struct Outputs<'a, F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> {
     ss: &'a StateSpace,
     h: DMatrix<f64>,
@@ -106,6 +138,8 @@ struct Outputs<'a, F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> {
     u_prev: Vec<f64>,
     u_next: Vec<f64>,
     y: DVector<f64>,
+    rates: Vec<Option<Rate>>,
+    force_range_n: Vec<(f64, f64)>,
     sink: &'a mut S,
 }
 
@@ -127,31 +161,94 @@ impl<F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> NonlinearSink for Outputs
         self.y.gemv(1.0, &self.ss.d1, &udot, 1.0);
         self.y.gemv(1.0, &self.h, &DVector::from_column_slice(deviation_n), 1.0);
         self.sink.record(k, self.y.as_slice());
+        for (j, (rate, range)) in self.rates.iter().zip(&mut self.force_range_n).enumerate() {
+            let f = match rate {
+                Some(r) => {
+                    let v = r.per_state.dot(&DVector::from_column_slice(state))
+                        + r.per_input.dot(&u)
+                        + r.per_input_rate.dot(&udot);
+                    r.held_n_s_m * v + deviation_n[j]
+                }
+                None => deviation_n[j],
+            };
+            *range = (range.0.max(f), range.1.min(f));
+        }
     }
+}
+
+/// Visits of solver element `j` to `regime` from the located events: `(entries, total time s,
+/// longest visit s)`; a visit still on at the end lasts to the end. Elements start in regime 0
+/// only when `starts_in` says so (a stop starts free, a tyre on the road).
+fn visits(outcome: &Outcome, j: usize, regime: usize, starts_in: bool) -> (usize, f64, f64) {
+    let (mut entries, mut total, mut longest) = (0, 0.0f64, 0.0f64);
+    let mut since = starts_in.then_some(0.0);
+    let mut close = |since: &mut Option<f64>, t: f64| {
+        if let Some(t0) = since.take() {
+            total += t - t0;
+            longest = longest.max(t - t0);
+        }
+    };
+    for e in outcome.stats.events.iter().filter(|e| e.element == j) {
+        if e.to == regime && e.from != regime {
+            entries += 1;
+            since = Some(e.time_s);
+        } else if e.from == regime && e.to != regime {
+            close(&mut since, e.time_s);
+        }
+    }
+    close(&mut since, outcome.duration_s);
+    (entries, total, longest)
 }
 
 /// Airborne time, lift-offs and longest flight of wheel `wheel`'s contact, if it has one, from the
 /// located events (a flight still on at the end lasts to the end).
 pub(super) fn contact_result(outcome: &Outcome, wheel: usize) -> Option<ContactResult> {
     let j = outcome.origins.iter().position(|o| o.role == Role::Contact { wheel })?;
-    let mut result = ContactResult::default();
-    let mut since: Option<f64> = None;
-    let close = |since: &mut Option<f64>, t: f64, result: &mut ContactResult| {
-        if let Some(t0) = since.take() {
-            result.airborne_s += t - t0;
-            result.longest_flight_s = result.longest_flight_s.max(t - t0);
-        }
-    };
-    for e in outcome.stats.events.iter().filter(|e| e.element == j) {
-        match (e.from, e.to) {
-            (1, 0) => {
-                result.lift_offs += 1;
-                since = Some(e.time_s);
+    // Regime 0 of a contact is free (airborne).
+    let (lift_offs, airborne_s, longest_flight_s) = visits(outcome, j, 0, false);
+    Some(ContactResult {
+        airborne_s,
+        lift_offs,
+        longest_flight_s,
+    })
+}
+
+/// Every stop's engagements, time engaged and peak force, and every nonlinear damper's peak
+/// forces, in the order of the vehicle's elements.
+pub(super) fn element_results(vehicle: &Vehicle, outcome: &Outcome) -> (Vec<StopResult>, Vec<DamperResult>) {
+    let mut stops = Vec::new();
+    let mut dampers = Vec::new();
+    for (j, o) in outcome.origins.iter().enumerate() {
+        let element = vehicle.elements[o.element].name.clone();
+        let (largest, smallest) = outcome.force_range_n[j];
+        match (o.role, &outcome.laws[j]) {
+            (Role::Stop(side), Law::Stop { clearance_m, .. }) => {
+                // Regime 1 of a stop is engaged; a stop is free at static equilibrium.
+                let (engagements, engaged_s, _) = visits(outcome, j, 1, false);
+                // A rebound stop's force is negative (it pulls the ends together).
+                let peak = match side {
+                    StopSide::Compression => largest,
+                    StopSide::Rebound => -smallest,
+                };
+                stops.push(StopResult {
+                    element,
+                    side: match side {
+                        StopSide::Compression => "compression",
+                        StopSide::Rebound => "rebound",
+                    },
+                    clearance_m: *clearance_m,
+                    engagements,
+                    engaged_s,
+                    peak_force_n: peak.max(0.0),
+                });
             }
-            (0, 1) => close(&mut since, e.time_s, &mut result),
+            (Role::Damper, _) => dampers.push(DamperResult {
+                element,
+                peak_compression_force_n: largest.max(0.0),
+                peak_rebound_force_n: (-smallest).max(0.0),
+            }),
             _ => {}
         }
     }
-    close(&mut since, outcome.duration_s, &mut result);
-    Some(result)
+    (stops, dampers)
 }

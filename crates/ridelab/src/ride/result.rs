@@ -43,6 +43,12 @@ pub struct Ride {
     pub outputs: Vec<OutputStats>,
     /// Per-segment results (empty unless segments were asked for).
     pub segments: Vec<SegmentResult>,
+    /// Every bump and rebound stop, when the nonlinear model ran (absent in the JSON otherwise).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub stops: Vec<StopResult>,
+    /// Every bilinear or tabulated damper, when the nonlinear model ran (absent otherwise).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub dampers: Vec<DamperResult>,
     /// Time histories ([`super::Record::Series`] only); not part of the JSON document (the
     /// command line writes them as tables).
     #[serde(skip)]
@@ -122,6 +128,37 @@ pub struct ContactResult {
     pub lift_offs: usize,
     /// Longest single flight, s.
     pub longest_flight_s: f64,
+}
+
+/// What a bump or rebound stop did during a nonlinear ride.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+#[non_exhaustive]
+pub struct StopResult {
+    /// The model element the stop acts on.
+    pub element: String,
+    /// `compression` (bump stop) or `rebound`.
+    pub side: &'static str,
+    /// Clearance from static equilibrium, m.
+    pub clearance_m: f64,
+    /// Number of engagements (located contact events).
+    pub engagements: usize,
+    /// Total time engaged, s.
+    pub engaged_s: f64,
+    /// Largest stop force on the simulation grid, N (≥ 0).
+    pub peak_force_n: f64,
+}
+
+/// The largest forces of a bilinear or tabulated damper during a nonlinear ride, on the
+/// simulation grid.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+#[non_exhaustive]
+pub struct DamperResult {
+    /// The model element.
+    pub element: String,
+    /// Largest force while compressing, N (≥ 0).
+    pub peak_compression_force_n: f64,
+    /// Largest force while extending (rebound), N, as a magnitude (≥ 0).
+    pub peak_rebound_force_n: f64,
 }
 
 /// Dynamic force of one axle: the sum of the tyre forces of the wheels at one longitudinal

@@ -120,6 +120,10 @@ pub struct ElementSpec {
     /// equilibrium (positive in compression), the force the total force (static load included);
     /// replaces `stiffness_n_m`.
     pub stiffness_table: Option<Vec<[f64; 2]>>,
+    /// Tabulated damper: `[[velocity_m_s, force_n], …]`, the deflection rate (positive in
+    /// compression) and the damper's force, both strictly increasing and through zero (blow-off
+    /// knees as breakpoints); replaces `damping_n_s_m`.
+    pub damping_table: Option<Vec<[f64; 2]>>,
     /// Bump and rebound stops, clearances from static equilibrium.
     pub stops: Option<StopsSpec>,
     /// A tyre (lower = "road") that can leave the road: it pushes and never pulls.

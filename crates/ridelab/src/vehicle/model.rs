@@ -165,6 +165,11 @@ pub struct Nonlinear {
     /// Bilinear damper `(compression, rebound)`, N·s/m; the element's `damping_n_s_m` is their
     /// mean.
     pub bilinear_damping: Option<(f64, f64)>,
+    /// Tabulated damper `(velocity_m_s, force_n)`: deflection rate (compression positive) and
+    /// force, both strictly increasing, through zero, linear beyond the ends. The element's
+    /// `damping_n_s_m` is the slope of the segment holding zero velocity (at a breakpoint, the
+    /// segment on the compression side), as for `stiffness_table`.
+    pub damping_table: Option<Vec<(f64, f64)>>,
     /// Bump and rebound stops.
     pub stops: Option<Stops>,
     /// The tyre leaves the road instead of pulling (tyre elements only).

@@ -494,16 +494,30 @@ impl<'a> Resolver<'a> {
                     (table_slope_at_static(&points), Some(points))
                 }
             };
-            let (c, bilinear_damping) = match &e.damping_n_s_m {
-                None => (0.0, None),
-                Some(Damping::Linear(v)) => (self.value(&item, "damping_n_s_m", v, Sign::NonNegative)?, None),
-                Some(Damping::Bilinear(b)) => {
+            let (c, bilinear_damping) = match (&e.damping_n_s_m, &e.damping_table) {
+                (Some(_), Some(_)) => {
+                    return Err(self.err(
+                        &item,
+                        "has both damping_n_s_m and damping_table: give one (the table's slope at zero velocity is \
+                         the linear damping)",
+                    ));
+                }
+                (None, Some(_)) => (0.0, None),
+                (None, None) => (0.0, None),
+                (Some(Damping::Linear(v)), None) => (self.value(&item, "damping_n_s_m", v, Sign::NonNegative)?, None),
+                (Some(Damping::Bilinear(b)), None) => {
                     let cc = self.value(&item, "damping_n_s_m.compression", &b.compression, Sign::NonNegative)?;
                     let cr = self.value(&item, "damping_n_s_m.rebound", &b.rebound, Sign::NonNegative)?;
                     // The linear model's damping: the mean of the two (equal rates: exactly that rate).
                     ((cc + cr) / 2.0, Some((cc, cr)))
                 }
             };
+            let damping_table = e
+                .damping_table
+                .as_ref()
+                .map(|t| self.damping_table(&item, t))
+                .transpose()?;
+            let c = damping_table.as_deref().map_or(c, table_slope_at_static);
             if k == 0.0 && c == 0.0 {
                 return Err(self.err(&item, "has neither stiffness nor damping"));
             }
@@ -519,11 +533,12 @@ impl<'a> Resolver<'a> {
                 if k == 0.0 {
                     return Err(self.err(&item, "lift_off = true needs stiffness_n_m > 0 (a tyre in contact)"));
                 }
-                if stiffness_table.is_some() || bilinear_damping.is_some() || stops.is_some() {
+                if stiffness_table.is_some() || bilinear_damping.is_some() || damping_table.is_some() || stops.is_some()
+                {
                     return Err(self.err(
                         &item,
-                        "lift_off = true cannot be combined with stiffness_table, bilinear damping_n_s_m or stops on \
-                         the same element (the tyre's contact law is its linear spring and damper while in contact)",
+                        "lift_off = true cannot be combined with stiffness_table, bilinear damping_n_s_m, damping_table \
+                         or stops on the same element (the tyre's contact law is its linear spring and damper while in contact)",
                     ));
                 }
             }
@@ -536,6 +551,7 @@ impl<'a> Resolver<'a> {
                 nonlinear: Nonlinear {
                     stiffness_table,
                     bilinear_damping,
+                    damping_table,
                     stops,
                     lift_off,
                 },
@@ -572,6 +588,49 @@ impl<'a> Resolver<'a> {
             }
         }
         Ok(table.iter().map(|p| (p[0], p[1])).collect())
+    }
+
+    /// `damping_table`: at least two finite points, velocity (m/s) and force (N) both strictly
+    /// increasing, and through zero (the force interpolated at zero velocity is 0: a damper
+    /// at rest carries no force), so the damper only dissipates.
+    fn damping_table(&self, item: &str, table: &[[f64; 2]]) -> Result<Vec<(f64, f64)>, ModelError> {
+        if table.len() < 2 {
+            return Err(self.err(
+                item,
+                format!(
+                    "damping_table needs at least two [velocity_m_s, force_n] points, not {}",
+                    table.len()
+                ),
+            ));
+        }
+        if let Some([v, f]) = table.iter().find(|p| !(p[0].is_finite() && p[1].is_finite())) {
+            return Err(self.err(item, format!("damping_table point [{v}, {f}] is not finite")));
+        }
+        for w in table.windows(2) {
+            let ([v0, f0], [v1, f1]) = (w[0], w[1]);
+            if v1 <= v0 || f1 <= f0 {
+                return Err(self.err(
+                    item,
+                    format!(
+                        "damping_table points [{v0}, {f0}] and [{v1}, {f1}]: velocity_m_s and force_n must both \
+                         increase strictly (a damper's force rises with its compression rate)"
+                    ),
+                ));
+            }
+        }
+        let points: Vec<(f64, f64)> = table.iter().map(|p| (p[0], p[1])).collect();
+        let largest = points.iter().map(|p| p.1.abs()).fold(0.0, f64::max);
+        let (_, at_rest) = table_segment(&points, 0.0);
+        if at_rest.abs() > 1e-9 * largest {
+            return Err(self.err(
+                item,
+                format!(
+                    "damping_table gives {at_rest} N at velocity 0: a damper's table must pass through [0, 0] \
+                     (no force at rest)"
+                ),
+            ));
+        }
+        Ok(points)
     }
 
     /// `stops`: at least one clearance, each > 0 m; stiffness > 0 N/m; damping ≥ 0 N·s/m.

@@ -360,4 +360,45 @@ fn with_stops_and_an_asymmetric_damper_the_outputs_carry_the_element_laws() {
         worst_newton / scale
     );
     assert!(worst_law <= 1e-9 * scale && worst_newton <= 1e-9 * scale);
+    // The stop and damper results are the extremes of those laws on the grid, and a stop's
+    // time engaged is the grid's to within a step per engagement (the events are located
+    // between samples).
+    let n = force.len();
+    let rate = |k: usize| vw[k] - vb[k];
+    let stop_force = |p: f64, pdot: f64| {
+        if p > 0.0 {
+            (2e5 * p + 300.0 * pdot).max(0.0)
+        } else {
+            0.0
+        }
+    };
+    let largest = |f: &dyn Fn(usize) -> f64| (0..n).map(f).fold(0.0f64, f64::max);
+    let bump = |k: usize| stop_force(defl[k] - 0.02, rate(k));
+    let rebound = |k: usize| stop_force(-defl[k] - 0.03, -rate(k));
+    assert_eq!(r.stops.len(), 2, "{:?}", r.stops);
+    let dt = r.dt_s;
+    for (st, grid, side) in [
+        (&r.stops[0], &bump as &dyn Fn(usize) -> f64, "compression"),
+        (&r.stops[1], &rebound as &dyn Fn(usize) -> f64, "rebound"),
+    ] {
+        assert_eq!((st.element.as_str(), st.side), ("suspension", side));
+        assert!(st.engagements >= 1, "{st:?}");
+        assert!((st.peak_force_n - largest(grid)).abs() <= 1e-9 * scale, "{st:?}");
+        let on_s = (0..n).filter(|&k| grid(k) > 0.0).count() as f64 * dt;
+        assert!(
+            (st.engaged_s - on_s).abs() <= 2.0 * dt * st.engagements as f64,
+            "{st:?}: {on_s} s on the grid"
+        );
+    }
+    let d = &r.dampers[0];
+    let compression = largest(&|k| 500.0 * rate(k).max(0.0));
+    let extension = largest(&|k| -1500.0 * rate(k).min(0.0));
+    assert!(
+        (d.peak_compression_force_n - compression).abs() <= 1e-9 * scale
+            && (d.peak_rebound_force_n - extension).abs() <= 1e-9 * scale,
+        "{d:?}: {compression} N, {extension} N"
+    );
+    let json = serde_json::to_value(&r).unwrap();
+    assert_eq!(json["stops"][0]["side"], "compression");
+    assert!(json["dampers"][0]["peak_rebound_force_n"].as_f64().unwrap() > 0.0);
 }

@@ -329,6 +329,45 @@ fn spring_tables_must_be_monotonic_finite_and_pass_through_the_static_point() {
 }
 
 #[test]
+fn damper_tables_must_be_monotonic_finite_and_pass_through_zero() {
+    let with_damper_table = |table: &str| edited("damping_n_s_m = \"cs\"", &format!("damping_table = {table}"));
+    // A valid table: asymmetric, with blow-off knees; the linear damping is the slope at rest on
+    // the compression side, 600 N·s/m.
+    let v = ModelDoc::parse(
+        &with_damper_table("[[-1.0, -1800.0], [-0.2, -400.0], [0.0, 0.0], [0.3, 180.0], [1.5, 400.0]]"),
+        Origin::Text,
+    )
+    .unwrap()
+    .resolve(&SetChoice::Base)
+    .unwrap();
+    assert!(v.is_nonlinear());
+    assert!((v.elements[0].damping_n_s_m - 600.0).abs() < 1e-9);
+    assert_error(
+        &with_damper_table("[[0.0, 0.0]]"),
+        &["element 'suspension'", "damping_table needs at least two", "not 1"],
+    );
+    assert_error(
+        &with_damper_table("[[-1.0, -500.0], [0.0, 0.0], [1.0, -100.0]]"),
+        &["element 'suspension'", "[0, 0] and [1, -100]", "increase strictly"],
+    );
+    assert_error(
+        &with_damper_table("[[-1.0, -500.0], [1.0, inf]]"),
+        &["element 'suspension'", "damping_table point [1, inf] is not finite"],
+    );
+    assert_error(
+        &with_damper_table("[[-1.0, -400.0], [1.0, 600.0]]"),
+        &["element 'suspension'", "100 N at velocity 0", "through [0, 0]"],
+    );
+    assert_error(
+        &edited(
+            "damping_n_s_m = \"cs\"",
+            "damping_n_s_m = \"cs\"\ndamping_table = [[-1.0, -500.0], [1.0, 500.0]]",
+        ),
+        &["element 'suspension'", "both damping_n_s_m and damping_table"],
+    );
+}
+
+#[test]
 fn bilinear_damping_must_be_non_negative_and_spelled_right() {
     assert_error(
         &edited(
