@@ -1,14 +1,15 @@
 //! `ridelab calibrate`: fit parameters to measured metrics or time histories.
 
-use super::args::{Format, FormatArgs, RoadArgs, Spelled, StepArgs, VehicleArgs};
-use super::study::{RoadInput, check_speeds, evaluate_runs};
+use super::args::{Format, FormatArgs, RoadArgs, StepArgs, VehicleArgs};
+use super::study::{check_speeds, road};
 use crate::table::{num, render};
 use ridelab::Error;
-use ridelab::ride::{Record, Request};
+use ridelab::ride::SetRule;
 use ridelab::road::contact::Contact;
 use ridelab::study::Bound;
-use ridelab::study::calibrate::Calibration;
-use ridelab::study::metrics::pick;
+use ridelab::study::calibrate::{
+    CalibratePlan, Calibration, MeasuredFit, SignalsFit, SpeedRange, calibrate_measured, calibrate_to_signals,
+};
 use ridelab::vehicle;
 use serde_json::json;
 
@@ -30,7 +31,7 @@ pub struct Args {
     pub max_lag_s: f64,
     /// Fit only the measurements with LO ≤ speed ≤ HI (LO:HI, km/h): one fit per speed range.
     #[arg(long, value_parser = speed_range)]
-    pub speed_range: Option<Spelled<SpeedRange>>,
+    pub speed_range: Option<SpeedRange>,
     /// Contact model.
     #[arg(long, default_value = "point", value_parser = super::args::contact)]
     pub contact: Contact,
@@ -111,25 +112,14 @@ impl clap::FromArgMatches for Data {
     }
 }
 
-/// `--speed-range LO:HI`, km/h.
-#[derive(Clone, Copy, Debug)]
-pub struct SpeedRange {
-    /// Lowest speed, km/h.
-    pub lo: f64,
-    /// Highest speed, km/h.
-    pub hi: f64,
-}
-
-fn speed_range(s: &str) -> Result<Spelled<SpeedRange>, String> {
-    let bad = || "use LO:HI in km/h, LO ≤ HI".to_string();
-    let (lo, hi) = s.split_once(':').ok_or_else(bad)?;
-    match (lo.trim().parse::<f64>(), hi.trim().parse::<f64>()) {
-        (Ok(lo), Ok(hi)) if lo <= hi => Ok(Spelled {
-            text: s.into(),
-            value: SpeedRange { lo, hi },
-        }),
-        _ => Err(bad()),
-    }
+/// `--speed-range LO:HI`, km/h: [`SpeedRange::parse`].
+fn speed_range(s: &str) -> Result<SpeedRange, String> {
+    // The message without the `--speed-range 'VALUE': ` that clap's own message already says.
+    SpeedRange::parse(s).map_err(|e| {
+        let message = e.to_string();
+        let echo = format!("--speed-range '{s}': ");
+        message.strip_prefix(&echo).map_or(message.clone(), str::to_string)
+    })
 }
 
 /// Runs a calibration.
@@ -142,39 +132,25 @@ pub fn calibrate(a: &Args) -> anyhow::Result<()> {
     let bounds = &a.params;
     ridelab::study::check_distinct(bounds.iter().map(|b| b.name.as_str()))?;
     let mut meas = ridelab::study::calibrate::read_measurements(measured_path)?;
-    if let Some(Spelled { text, value: range }) = &a.speed_range {
-        meas.retain(|m| m.speed_kmh >= range.lo && m.speed_kmh <= range.hi);
-        if meas.is_empty() {
-            return Err(Error::InvalidRequest(format!("--speed-range {text}: no measurement in it")).into());
-        }
+    if let Some(range) = &a.speed_range {
+        range.select(&mut meas)?;
     }
-    let contact = a.contact;
-    let road = RoadInput::from_args(&a.road)?;
-    let mut speeds: Vec<f64> = Vec::new();
-    for m in &meas {
-        if !speeds.contains(&m.speed_kmh) {
-            speeds.push(m.speed_kmh);
-        }
-    }
-    check_speeds(&speeds)?;
-    let set = a.vehicle.set.as_str();
-    let choice = super::speed_set(set, speeds[0]);
-    let start = ridelab::study::start_values(&doc, &choice, bounds)?;
-    let predict = |p: &[f64]| -> Result<Vec<f64>, Error> {
-        let overrides = ridelab::study::overrides(bounds, p);
-        let runs = evaluate_runs(&doc, set, &overrides, &road, &speeds, &[contact], a.step.dt_s())?;
-        meas.iter()
-            .map(|m| {
-                let run = runs.iter().find(|r| r.0 == m.speed_kmh).map(|r| &r.2);
-                pick(run.map_or(&[][..], |r| r.as_slice()), &m.metric)
-            })
-            .collect()
+    let road = road(&a.road)?;
+    let plan = CalibratePlan {
+        doc: &doc,
+        set: SetRule::parse(&a.vehicle.set),
+        road: &road,
+        contact: a.contact,
+        dt_s: a.step.dt_s(),
+        bounds,
     };
-    let measured: Vec<f64> = meas.iter().map(|m| m.value).collect();
-    let sigma: Option<Vec<f64>> = meas.iter().map(|m| m.sigma).collect();
-    let before = predict(&start)?;
-    let c = ridelab::study::calibrate::calibrate(bounds, &start, &predict, &measured, sigma.as_deref())?;
-    let after = predict(&c.params)?;
+    let MeasuredFit {
+        start,
+        calibration: c,
+        predicted_start: before,
+        predicted_fitted: after,
+        ..
+    } = calibrate_measured(&plan, &meas)?;
     match a.output.format {
         Format::Json => super::print_json(&json!({
             "vehicle": a.vehicle.vehicle, "measured": measured_path, "termination": c.termination, "evaluations": c.evaluations,
@@ -220,7 +196,6 @@ pub fn calibrate(a: &Args) -> anyhow::Result<()> {
 /// `ridelab calibrate --signals`: least squares on measured time histories.
 fn calibrate_signals(a: &Args, path: &str) -> anyhow::Result<()> {
     use ridelab::comfort::record::{AccelUnit, Timing, read_csv};
-    use ridelab::study::calibrate::Signals;
     let speed = a
         .speed
         .ok_or_else(|| Error::InvalidRequest("--signals needs --speed (the measured run's speed, km/h)".into()))?;
@@ -229,49 +204,21 @@ fn calibrate_signals(a: &Args, path: &str) -> anyhow::Result<()> {
     let bounds = &a.params;
     ridelab::study::check_distinct(bounds.iter().map(|b| b.name.as_str()))?;
     let record = read_csv(path, &Timing::Detect, AccelUnit::MetresPerSecond2)?;
-    let contact = a.contact;
-    let road = RoadInput::from_args(&a.road)?;
-    let choice = super::speed_set(&a.vehicle.set, speed);
-    let base = doc.resolve(&choice)?;
-    let outputs: Vec<usize> = record
-        .channels
-        .iter()
-        .map(|c| {
-            // The output's name, or its name with the unit suffix of `ride --out` tables.
-            let matches = |o: &ridelab::vehicle::Output| {
-                o.name == c.name
-                    || c.name == format!("{}_{}", o.name, ridelab::report::table::unit_token(o.unit(&base)))
-            };
-            base.outputs.iter().position(matches).ok_or_else(|| {
-                let known: Vec<&str> = base.outputs.iter().map(|o| o.name.as_str()).collect();
-                Error::data_in(
-                    path,
-                    format!(
-                        "column '{}' is not an output of {}; outputs: {}",
-                        c.name,
-                        a.vehicle.vehicle,
-                        known.join(", ")
-                    ),
-                )
-            })
-        })
-        .collect::<Result<_, _>>()?;
-    let start = ridelab::study::start_values(&doc, &choice, bounds)?;
-    let dt_s = a.step.dt_s();
-    let simulate = |p: &[f64]| -> Result<(Vec<Vec<f64>>, f64), Error> {
-        let overrides = ridelab::study::overrides(bounds, p);
-        let v = doc.resolve_with(&choice, &overrides)?;
-        let profile = road.profile(&v, speed)?;
-        let request = Request::new(&v, &profile, speed).contact(contact).dt_s(dt_s);
-        let ride = ridelab::ride::run(&request.record(Record::Series))?;
-        let series = ride.series.map(|s| s.outputs).unwrap_or_default();
-        Ok((outputs.iter().map(|&i| series[i].clone()).collect(), dt_s))
+    let road = road(&a.road)?;
+    let plan = CalibratePlan {
+        doc: &doc,
+        set: SetRule::parse(&a.vehicle.set),
+        road: &road,
+        contact: a.contact,
+        dt_s: a.step.dt_s(),
+        bounds,
     };
-    let measured = Signals {
-        fs_hz: record.fs_hz,
-        channels: record.channels.iter().map(|c| c.values_m_s2.clone()).collect(),
-    };
-    let (c, lag) = ridelab::study::calibrate::calibrate_signals(bounds, &start, &simulate, &measured, a.max_lag_s)?;
+    let SignalsFit {
+        start,
+        calibration: c,
+        lag_s: lag,
+        ..
+    } = calibrate_to_signals(&plan, &record, speed, a.max_lag_s, path, &a.vehicle.vehicle)?;
     match a.output.format {
         Format::Json => super::print_json(&json!({
             "vehicle": a.vehicle.vehicle, "signals": path, "speed_kmh": speed, "lag_s": lag,

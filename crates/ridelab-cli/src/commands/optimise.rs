@@ -1,12 +1,11 @@
 //! `ridelab optimise`: minimise a metric within bounds under constraints.
 
 use super::args::{ContactArgs, Format, FormatArgs, RoadArgs, SpeedArgs, StepArgs, VehicleArgs};
-use super::study::{RoadInput, check_speeds, evaluate_runs};
+use super::study::{check_speeds, road};
 use crate::table::{num, render};
-use ridelab::Error;
+use ridelab::ride::SetRule;
 use ridelab::study::Bound;
-use ridelab::study::metrics::pick;
-use ridelab::study::optimise::{Constraint, OptimiseOptions};
+use ridelab::study::optimise::{Constraint, OptimiseOptions, OptimisePlan, PlannedOptimum, run_optimise};
 use ridelab::vehicle;
 use serde_json::json;
 
@@ -47,32 +46,23 @@ pub fn optimise(a: &Args) -> anyhow::Result<()> {
     let bounds = &a.params;
     ridelab::study::check_distinct(bounds.iter().map(|b| b.name.as_str()))?;
     let contacts = a.contacts.models();
-    let road = RoadInput::from_args(&a.road)?;
-    let choice = super::speed_set(set, speeds_kmh[0]);
-    let start = ridelab::study::start_values(&doc, &choice, bounds)?;
-    let evaluate = |p: &[f64]| -> Result<Vec<(String, f64)>, Error> {
-        let overrides = ridelab::study::overrides(bounds, p);
-        let runs = evaluate_runs(&doc, set, &overrides, &road, speeds_kmh, contacts, a.step.dt_s())?;
-        // Objective: mean over the runs; constrained metrics: their largest value.
-        let names: Vec<String> = runs[0].2.iter().map(|m| m.0.clone()).collect();
-        Ok(names
-            .into_iter()
-            .map(|n| {
-                let vals: Vec<f64> = runs.iter().filter_map(|r| pick(&r.2, &n).ok()).collect();
-                let v = if n == objective {
-                    vals.iter().sum::<f64>() / vals.len() as f64
-                } else {
-                    vals.iter().copied().fold(f64::NEG_INFINITY, f64::max)
-                };
-                (n, v)
-            })
-            .collect())
+    let road = road(&a.road)?;
+    let plan = OptimisePlan {
+        doc: &doc,
+        set: SetRule::parse(set),
+        road: &road,
+        speeds_kmh,
+        contacts,
+        dt_s: a.step.dt_s(),
+        bounds,
+        objective,
+        constraints: &a.constraints,
+        options: OptimiseOptions {
+            max_iters: a.max_iters,
+            ..OptimiseOptions::default()
+        },
     };
-    let options = OptimiseOptions {
-        max_iters: a.max_iters,
-        ..OptimiseOptions::default()
-    };
-    let o = ridelab::study::optimise::optimise(bounds, &start, &evaluate, objective, &a.constraints, options)?;
+    let PlannedOptimum { start, optimum: o, .. } = run_optimise(&plan)?;
     match a.output.format {
         Format::Json => super::print_json(&json!({
             "vehicle": a.vehicle.vehicle, "objective": objective, "objective_value": o.objective,

@@ -2,9 +2,9 @@
 
 use super::args::{Format, FormatArgs, SpeedArgs, Spelled, VehicleArgs};
 use crate::table::{num, render};
-use ridelab::dynamics::spectral::spectral_response;
-use ridelab::road::synth::RoadSpec;
-use ridelab::vehicle;
+use ridelab::dynamics::spectral::{self, SpectralResponse, speed_responses};
+use ridelab::ride::SetRule;
+use ridelab::vehicle::{self, Vehicle};
 use serde_json::json;
 
 /// Arguments of `ridelab response`.
@@ -40,15 +40,12 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         a.output.format,
     );
     let (road, class) = (a.road.text.as_str(), a.road.value);
-    let spec = RoadSpec::class(class, 1000.0, 0.05, 2, 0)?;
+    let spec = spectral::class_road(class)?;
     let doc = vehicle::load(vehicle)?;
-    let mut runs = Vec::new();
-    for &speed in speeds_kmh {
-        let choice = super::speed_set(set, speed);
-        let v = doc.resolve(&choice)?;
-        let r = spectral_response(&v, &spec, speed, 4000)?;
-        runs.push((speed, v, r));
-    }
+    let runs: Vec<(f64, Vehicle, SpectralResponse)> = speed_responses(&doc, &SetRule::parse(set), &spec, speeds_kmh)?
+        .into_iter()
+        .map(|r| (r.speed_kmh, r.vehicle, r.response))
+        .collect();
     match format {
         Format::Json => super::print_json(&json!({
             "vehicle": vehicle, "road": road, "gd_n0_m3": spec.gd_n0_m3, "waviness": spec.waviness,

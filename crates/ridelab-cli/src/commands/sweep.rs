@@ -1,14 +1,15 @@
 //! `ridelab sweep`: a parameter grid × speeds × contact models, table and plots.
 
 use super::args::{ContactArgs, Format, FormatArgs, RoadArgs, SpeedArgs, StepArgs, VehicleArgs};
-use super::study::{RoadInput, bar, check_speeds};
+use super::study::{bar, check_speeds, road};
 use crate::table::{num, render};
 use ridelab::Error;
 use ridelab::report::plot::{Panel, Series};
 use ridelab::report::table::{Column, TableFormat};
+use ridelab::ride::SetRule;
 use ridelab::study::ParamRange;
 use ridelab::study::metrics::pick;
-use ridelab::vehicle::{self, Vehicle};
+use ridelab::vehicle;
 use serde_json::json;
 
 /// Arguments of `ridelab sweep`.
@@ -46,27 +47,17 @@ pub fn sweep(a: &Args) -> anyhow::Result<()> {
     check_speeds(speeds_kmh)?;
     let doc = vehicle::load(&a.vehicle.vehicle)?;
     let grid = &a.params;
-    ridelab::study::check_distinct(grid.iter().map(|g| g.name.as_str()))?;
-    for g in grid {
-        doc.parameter(&super::speed_set(set_name, speeds_kmh[0]), &g.name)?;
-    }
+    let set = SetRule::parse(set_name);
+    ridelab::study::sweep::check_sweep(&doc, &set, grid, speeds_kmh)?;
     let contacts = a.contacts.models();
-    let road = RoadInput::from_args(&a.road)?;
+    let road = road(&a.road)?;
     let n_runs = ridelab::study::sweep::grid_points(grid).len() * speeds_kmh.len() * contacts.len();
     let progress = bar(n_runs, "runs");
-    let set = |s: f64| super::speed_set(set_name, s);
-    let road_for = |v: &Vehicle, s: f64| road.profile(v, s);
-    let plan = ridelab::study::sweep::SweepPlan {
-        doc: &doc,
-        set: &set,
-        grid,
-        speeds_kmh,
-        contacts,
-        road: &road_for,
-        dt_s: a.step.dt_s(),
-    };
     let started = std::time::Instant::now();
-    let runs = ridelab::study::sweep::run_sweep(&plan, &|| progress.inc(1))?;
+    let runs =
+        ridelab::study::sweep::sweep_model(&doc, &set, &road, grid, speeds_kmh, contacts, a.step.dt_s(), &|| {
+            progress.inc(1)
+        })?;
     progress.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     let table = ridelab::study::sweep::sweep_table(grid, &runs);

@@ -9,13 +9,17 @@
 //! with `ρ_ij` the cross-spectrum factor of the wheel paths of i and j (1 on the same path, γ
 //! across, and the mixtures for `centre` wheels, which see the mean of both paths). Weighted seat
 //! values are `a_w = √(∫ |W(f)|²·S_a(f) df)`. Exact for the linear model; no time simulation.
+//!
+//! [`speed_responses`] predicts a model at several speeds, each with its parameter set, over the
+//! road of an ISO 8608 class ([`class_road`]): what `ridelab response` prints.
 
 use super::freqresp::freqresp;
 use super::statespace::StateSpace;
 use crate::error::Error;
+use crate::ride::SetRule;
 use crate::road::WheelPath;
 use crate::road::synth::{RoadSpec, isotropic_coherence};
-use crate::vehicle::Vehicle;
+use crate::vehicle::{ModelDoc, Vehicle};
 use num_complex::Complex64;
 
 /// The spectral response of every output.
@@ -115,4 +119,49 @@ pub fn spectral_response(
         rms,
         aw_m_s2,
     })
+}
+
+/// Frequencies of a prediction by [`speed_responses`].
+pub const RESPONSE_POINTS: usize = 4000;
+
+/// The random road of ISO 8608 class `class` (A … H) as a spectrum: the class's geometric-mean
+/// Gd(n₀), waviness 2, 0.011–2.83 cycles/m, two wheel paths 1.5 m apart with the isotropic
+/// coherence ([`RoadSpec::class`]; the length, spacing and seed of a generated road do not enter a
+/// spectral prediction).
+pub fn class_road(class: char) -> Result<RoadSpec, Error> {
+    RoadSpec::class(class, 1000.0, 0.05, 2, 0)
+}
+
+/// The prediction at one speed of [`speed_responses`].
+#[derive(Debug, Clone)]
+#[non_exhaustive]
+pub struct SpeedResponse {
+    /// Speed, km/h.
+    pub speed_kmh: f64,
+    /// The vehicle with the set of this speed.
+    pub vehicle: Vehicle,
+    /// Its response.
+    pub response: SpectralResponse,
+}
+
+/// [`spectral_response`] of the model at each speed, with the parameter set `set` gives it, on
+/// [`RESPONSE_POINTS`] frequencies.
+pub fn speed_responses(
+    doc: &ModelDoc,
+    set: &SetRule,
+    road: &RoadSpec,
+    speeds_kmh: &[f64],
+) -> Result<Vec<SpeedResponse>, Error> {
+    speeds_kmh
+        .iter()
+        .map(|&speed_kmh| {
+            let vehicle = doc.resolve(&set.choice(speed_kmh))?;
+            let response = spectral_response(&vehicle, road, speed_kmh, RESPONSE_POINTS)?;
+            Ok(SpeedResponse {
+                speed_kmh,
+                vehicle,
+                response,
+            })
+        })
+        .collect()
 }

@@ -10,9 +10,20 @@
 //! those with a large share in a right singular vector of J whose singular value is below
 //! 10⁻⁶ of the largest (or all of them beyond the number of measurements), and those whose
 //! standard error exceeds their value. A value on a bound is reported as such.
+//!
+//! A model is calibrated against measured metrics at several speeds with
+//! [`calibrate_measured`] (each measurement predicted by the run at its speed, optionally only
+//! those of a [`SpeedRange`]: one fit per speed band, as the source studies calibrated one
+//! parameter set per band), or against measured time histories with [`calibrate_to_signals`]
+//! (each column matched to a model output by [`match_channels`]).
 
 use super::Bound;
+use super::metrics::pick;
+use crate::comfort::record::Record as MeasuredRecord;
 use crate::error::Error;
+use crate::ride::{Record, Request, Road, SetRule};
+use crate::road::contact::Contact;
+use crate::vehicle::{ModelDoc, Output, Vehicle};
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
 use std::cell::RefCell;
@@ -407,6 +418,25 @@ pub struct Measurement {
     pub sigma: Option<f64>,
 }
 
+impl Measurement {
+    /// A measurement; refuses a value, speed or standard deviation that is not finite.
+    pub fn new(speed_kmh: f64, metric: &str, value: f64, sigma: Option<f64>) -> Result<Self, Error> {
+        for (what, v) in [("speed_kmh", Some(speed_kmh)), ("value", Some(value)), ("sigma", sigma)] {
+            if let Some(v) = v.filter(|v| !v.is_finite()) {
+                return Err(Error::InvalidRequest(format!(
+                    "measurement of '{metric}' at {speed_kmh} km/h: {what} {v} is not finite"
+                )));
+            }
+        }
+        Ok(Measurement {
+            speed_kmh,
+            metric: metric.to_string(),
+            value,
+            sigma,
+        })
+    }
+}
+
 /// Reads measured metrics: CSV with the columns `speed_kmh`, `metric`, `value` and optionally
 /// `sigma` (other columns ignored, `#` lines are comments). Errors name the file, line and column.
 pub fn read_measurements(path: &str) -> Result<Vec<Measurement>, Error> {
@@ -443,4 +473,224 @@ pub fn read_measurements(path: &str) -> Result<Vec<Measurement>, Error> {
         return Err(err("no measurements".into()));
     }
     Ok(out)
+}
+
+/// The speeds a calibration fits: `LO ≤ speed ≤ HI`, km/h.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeedRange {
+    /// Lowest speed, km/h.
+    pub lo_kmh: f64,
+    /// Highest speed, km/h.
+    pub hi_kmh: f64,
+    /// The range as the user spelled it, for messages.
+    text: String,
+}
+
+impl SpeedRange {
+    /// The range from `lo_kmh` to `hi_kmh` (LO ≤ HI).
+    pub fn new(lo_kmh: f64, hi_kmh: f64) -> Result<Self, Error> {
+        if lo_kmh <= hi_kmh {
+            Ok(SpeedRange {
+                lo_kmh,
+                hi_kmh,
+                text: format!("{lo_kmh}:{hi_kmh}"),
+            })
+        } else {
+            Err(Error::InvalidRequest(format!(
+                "--speed-range {lo_kmh}:{hi_kmh}: use LO:HI in km/h, LO ≤ HI"
+            )))
+        }
+    }
+
+    /// Parses `LO:HI`, km/h.
+    pub fn parse(s: &str) -> Result<Self, Error> {
+        let bad = || Error::InvalidRequest(format!("--speed-range '{s}': use LO:HI in km/h, LO ≤ HI"));
+        let (lo, hi) = s.split_once(':').ok_or_else(bad)?;
+        match (lo.trim().parse::<f64>(), hi.trim().parse::<f64>()) {
+            (Ok(lo), Ok(hi)) if lo <= hi => Ok(SpeedRange {
+                lo_kmh: lo,
+                hi_kmh: hi,
+                text: s.to_string(),
+            }),
+            _ => Err(bad()),
+        }
+    }
+
+    /// Keeps the measurements in the range; refuses a range without any.
+    pub fn select(&self, measurements: &mut Vec<Measurement>) -> Result<(), Error> {
+        measurements.retain(|m| m.speed_kmh >= self.lo_kmh && m.speed_kmh <= self.hi_kmh);
+        if measurements.is_empty() {
+            return Err(Error::InvalidRequest(format!(
+                "--speed-range {}: no measurement in it",
+                self.text
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// What a calibration drives: the model, its sets, the road, one contact model and the step,
+/// and the parameters fitted.
+#[derive(Debug, Clone)]
+pub struct CalibratePlan<'a> {
+    /// The model.
+    pub doc: &'a ModelDoc,
+    /// Which parameter set each speed gets.
+    pub set: SetRule,
+    /// The road.
+    pub road: &'a Road,
+    /// Contact model.
+    pub contact: Contact,
+    /// Simulation step, s.
+    pub dt_s: f64,
+    /// The parameters fitted and their bounds (LO > 0).
+    pub bounds: &'a [Bound],
+}
+
+/// The result of [`calibrate_measured`].
+#[derive(Debug, Clone)]
+#[non_exhaustive]
+pub struct MeasuredFit {
+    /// Start values: the model's values (after the set of the first measured speed) clamped
+    /// into the bounds.
+    pub start: Vec<f64>,
+    /// The fit.
+    pub calibration: Calibration,
+    /// The model's prediction of each measurement at the start values.
+    pub predicted_start: Vec<f64>,
+    /// Its prediction at the fitted values.
+    pub predicted_fitted: Vec<f64>,
+}
+
+/// Fits the plan's parameters to measured metrics (weights 1/σ when every measurement has a
+/// `sigma`): each measurement is predicted by the run at its speed; the speeds are those
+/// measured, in order of first appearance. Filter the measurements with [`SpeedRange::select`]
+/// first to fit one speed band.
+pub fn calibrate_measured(plan: &CalibratePlan, measurements: &[Measurement]) -> Result<MeasuredFit, Error> {
+    super::check_distinct(plan.bounds.iter().map(|b| b.name.as_str()))?;
+    let mut speeds: Vec<f64> = Vec::new();
+    for m in measurements {
+        if !speeds.contains(&m.speed_kmh) {
+            speeds.push(m.speed_kmh);
+        }
+    }
+    super::check_speeds(&speeds)?;
+    let start = super::start_values(plan.doc, &plan.set.choice(speeds[0]), plan.bounds)?;
+    let predict = |p: &[f64]| -> Result<Vec<f64>, Error> {
+        let overrides = super::overrides(plan.bounds, p);
+        let runs = super::evaluate_runs(
+            plan.doc,
+            &plan.set,
+            &overrides,
+            plan.road,
+            &speeds,
+            &[plan.contact],
+            plan.dt_s,
+        )?;
+        measurements
+            .iter()
+            .map(|m| {
+                let run = runs.iter().find(|r| r.speed_kmh == m.speed_kmh).map(|r| &r.metrics);
+                pick(run.map_or(&[][..], |r| r.as_slice()), &m.metric)
+            })
+            .collect()
+    };
+    let measured: Vec<f64> = measurements.iter().map(|m| m.value).collect();
+    let sigma: Option<Vec<f64>> = measurements.iter().map(|m| m.sigma).collect();
+    let predicted_start = predict(&start)?;
+    let calibration = calibrate(plan.bounds, &start, &predict, &measured, sigma.as_deref())?;
+    let predicted_fitted = predict(&calibration.params)?;
+    Ok(MeasuredFit {
+        start,
+        calibration,
+        predicted_start,
+        predicted_fitted,
+    })
+}
+
+/// The model output each measured channel is: the output of that name, or of that name with the
+/// unit suffix of `ride --out` tables (`NAME_UNIT`, e.g. `body_acceleration_m_s2`). An unknown
+/// column is refused naming `origin` (the record), `vehicle_name` and the outputs.
+pub fn match_channels<'n>(
+    vehicle: &Vehicle,
+    channels: impl IntoIterator<Item = &'n str>,
+    origin: &str,
+    vehicle_name: &str,
+) -> Result<Vec<usize>, Error> {
+    channels
+        .into_iter()
+        .map(|c| {
+            let matches = |o: &Output| {
+                o.name == c || c == format!("{}_{}", o.name, crate::report::table::unit_token(o.unit(vehicle)))
+            };
+            vehicle.outputs.iter().position(matches).ok_or_else(|| {
+                let known: Vec<&str> = vehicle.outputs.iter().map(|o| o.name.as_str()).collect();
+                Error::data_in(
+                    origin,
+                    format!(
+                        "column '{c}' is not an output of {vehicle_name}; outputs: {}",
+                        known.join(", ")
+                    ),
+                )
+            })
+        })
+        .collect()
+}
+
+/// The result of [`calibrate_to_signals`].
+#[derive(Debug, Clone)]
+#[non_exhaustive]
+pub struct SignalsFit {
+    /// Start values: the model's values (after the set of the speed) clamped into the bounds.
+    pub start: Vec<f64>,
+    /// The fit.
+    pub calibration: Calibration,
+    /// The alignment, s: measured time `t` is simulated time `t + lag_s`.
+    pub lag_s: f64,
+}
+
+/// Fits the plan's parameters to time histories measured at `speed_kmh` ([`calibrate_signals`]):
+/// each channel of `record` is matched to a model output ([`match_channels`]; `origin` and
+/// `vehicle_name` name the record and the model in messages) and simulated from the start of
+/// the road, aligned within `max_lag_s`.
+pub fn calibrate_to_signals(
+    plan: &CalibratePlan,
+    record: &MeasuredRecord,
+    speed_kmh: f64,
+    max_lag_s: f64,
+    origin: &str,
+    vehicle_name: &str,
+) -> Result<SignalsFit, Error> {
+    super::check_speeds(&[speed_kmh])?;
+    super::check_distinct(plan.bounds.iter().map(|b| b.name.as_str()))?;
+    let choice = plan.set.choice(speed_kmh);
+    let base = plan.doc.resolve(&choice)?;
+    let outputs = match_channels(
+        &base,
+        record.channels.iter().map(|c| c.name.as_str()),
+        origin,
+        vehicle_name,
+    )?;
+    let start = super::start_values(plan.doc, &choice, plan.bounds)?;
+    let simulate = |p: &[f64]| -> Result<(Vec<Vec<f64>>, f64), Error> {
+        let overrides = super::overrides(plan.bounds, p);
+        let v = plan.doc.resolve_with(&choice, &overrides)?;
+        let profile = plan.road.profile_for(&v, speed_kmh)?;
+        let request = Request::new(&v, &profile, speed_kmh)
+            .contact(plan.contact)
+            .dt_s(plan.dt_s);
+        let ride = crate::ride::run(&request.record(Record::Series))?;
+        let series = ride.series.map(|s| s.outputs).unwrap_or_default();
+        Ok((outputs.iter().map(|&i| series[i].clone()).collect(), plan.dt_s))
+    };
+    let measured = Signals {
+        fs_hz: record.fs_hz,
+        channels: record.channels.iter().map(|c| c.values_m_s2.clone()).collect(),
+    };
+    let (calibration, lag_s) = calibrate_signals(plan.bounds, &start, &simulate, &measured, max_lag_s)?;
+    Ok(SignalsFit {
+        start,
+        calibration,
+        lag_s,
+    })
 }

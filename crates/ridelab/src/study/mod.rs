@@ -2,6 +2,13 @@
 //! constraints ([`optimise`]) and calibration against measurements ([`calibrate`]). A study
 //! varies entries of the model's `[parameters]` table (after its parameter set) and reads
 //! [`metrics`] of rides or of the spectral prediction.
+//!
+//! Each study is a plan (the model, its set rule, the [`crate::ride::Road`], speeds, contact
+//! models, step) and one function that runs it ([`sweep::sweep_model`],
+//! [`optimise::run_optimise`], [`calibrate::calibrate_measured`],
+//! [`calibrate::calibrate_to_signals`]): what the command line and the Python package call, so
+//! that both only convert their arguments and print or shape the result. At a parameter point the
+//! optimiser and the calibration read every metric of every run ([`evaluate_runs`]).
 
 pub mod batch;
 #[cfg(feature = "studies")]
@@ -12,6 +19,14 @@ pub mod optimise;
 pub mod sweep;
 
 use crate::error::Error;
+#[cfg(not(feature = "rayon"))]
+use crate::par::*;
+use crate::ride::{Request, Road, SetRule};
+use crate::road::contact::Contact;
+use crate::vehicle::ModelDoc;
+use metrics::{modal_metrics, ride_metrics};
+#[cfg(feature = "rayon")]
+use rayon::prelude::*;
 
 /// A finite number from text (trimmed), or `None`.
 fn finite(t: &str) -> Option<f64> {
@@ -146,5 +161,58 @@ pub fn start_values(
     bounds
         .iter()
         .map(|b| doc.parameter(choice, &b.name).map(|v| v.clamp(b.lo, b.hi)))
+        .collect()
+}
+
+/// Refuses a speed that is not > 0 and an empty list of speeds.
+pub fn check_speeds(speeds_kmh: &[f64]) -> Result<(), Error> {
+    match speeds_kmh.iter().find(|s| !(s.is_finite() && **s > 0.0)) {
+        Some(s) => Err(Error::InvalidRequest(format!("--speed {s} km/h must be > 0"))),
+        None if speeds_kmh.is_empty() => Err(Error::InvalidRequest("--speed: give at least one speed".into())),
+        None => Ok(()),
+    }
+}
+
+/// Every metric of one run of [`evaluate_runs`].
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct RunMetrics {
+    /// Speed, km/h.
+    pub speed_kmh: f64,
+    /// Contact model.
+    pub contact: Contact,
+    /// Every metric of the ride and the model's natural frequencies ([`metrics`]).
+    pub metrics: Vec<(String, f64)>,
+}
+
+/// Every metric of the model with `overrides` (applied after the set `set` gives each speed)
+/// over `road` at each speed with each contact model (speeds outer, contact models inner), the
+/// runs in parallel: what optimisation and calibration evaluate at a parameter point.
+pub fn evaluate_runs(
+    doc: &ModelDoc,
+    set: &SetRule,
+    overrides: &[(String, f64)],
+    road: &Road,
+    speeds_kmh: &[f64],
+    contacts: &[Contact],
+    dt_s: f64,
+) -> Result<Vec<RunMetrics>, Error> {
+    let jobs: Vec<(f64, Contact)> = speeds_kmh
+        .iter()
+        .flat_map(|s| contacts.iter().map(move |c| (*s, *c)))
+        .collect();
+    jobs.par_iter()
+        .map(|&(speed_kmh, contact)| {
+            let v = doc.resolve_with(&set.choice(speed_kmh), overrides)?;
+            let p = road.profile_for(&v, speed_kmh)?;
+            let r = crate::ride::run(&Request::new(&v, &p, speed_kmh).contact(contact).dt_s(dt_s))?;
+            let mut metrics = ride_metrics(&r);
+            metrics.extend(modal_metrics(&v)?);
+            Ok(RunMetrics {
+                speed_kmh,
+                contact,
+                metrics,
+            })
+        })
         .collect()
 }

@@ -4,10 +4,17 @@
 //! box (each parameter mapped linearly onto [0, 1]) with a quadratic penalty outside it;
 //! constraints by a quadratic penalty on the relative violation, weighted so that a feasible
 //! optimum is preferred.
+//!
+//! Over several runs (speeds × contact models, [`run_optimise`]) the objective is the mean of
+//! its values and a constrained metric its largest value ([`aggregate`]): the design is judged
+//! on average comfort and held to its limits in every run.
 
-use super::Bound;
 use super::metrics::pick;
+use super::{Bound, RunMetrics};
 use crate::error::Error;
+use crate::ride::{Road, SetRule};
+use crate::road::contact::Contact;
+use crate::vehicle::ModelDoc;
 use argmin::core::{CostFunction, Executor, State};
 use argmin::solver::neldermead::NelderMead;
 use std::sync::Mutex;
@@ -279,4 +286,97 @@ pub fn optimise(
         evaluations: log.len(),
         feasible,
     })
+}
+
+/// The metrics of several runs as one point of the optimisation: `objective` is the mean over
+/// the runs, every other metric (those a constraint may limit) its largest value. The names are
+/// those of the first run.
+pub fn aggregate(runs: &[RunMetrics], objective: &str) -> Vec<(String, f64)> {
+    let Some(first) = runs.first() else {
+        return Vec::new();
+    };
+    first
+        .metrics
+        .iter()
+        .map(|m| {
+            let n = &m.0;
+            let vals: Vec<f64> = runs.iter().filter_map(|r| pick(&r.metrics, n).ok()).collect();
+            let v = if n == objective {
+                vals.iter().sum::<f64>() / vals.len() as f64
+            } else {
+                vals.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+            };
+            (n.clone(), v)
+        })
+        .collect()
+}
+
+/// An optimisation of a model's parameters over rides: every speed with every contact model.
+#[derive(Debug, Clone)]
+pub struct OptimisePlan<'a> {
+    /// The model.
+    pub doc: &'a ModelDoc,
+    /// Which parameter set each speed gets.
+    pub set: SetRule,
+    /// The road.
+    pub road: &'a Road,
+    /// Speeds, km/h.
+    pub speeds_kmh: &'a [f64],
+    /// Contact models.
+    pub contacts: &'a [Contact],
+    /// Simulation step, s.
+    pub dt_s: f64,
+    /// The parameters optimised and their bounds.
+    pub bounds: &'a [Bound],
+    /// The metric minimised (its mean over the runs).
+    pub objective: &'a str,
+    /// Upper limits on metrics (on their largest value over the runs).
+    pub constraints: &'a [Constraint],
+    /// The simplex's knobs.
+    pub options: OptimiseOptions,
+}
+
+/// The result of [`run_optimise`].
+#[derive(Debug, Clone)]
+#[non_exhaustive]
+pub struct PlannedOptimum {
+    /// Start values: the model's values (after the set of the first speed) clamped into the
+    /// bounds, in the order of the bounds.
+    pub start: Vec<f64>,
+    /// The optimum.
+    pub optimum: Optimum,
+}
+
+/// Runs an optimisation plan: checks the speeds and the parameters (each once), starts from the
+/// model's values and minimises the mean objective over the runs ([`aggregate`],
+/// [`evaluate_runs`](super::evaluate_runs)) with [`optimise`].
+pub fn run_optimise(plan: &OptimisePlan) -> Result<PlannedOptimum, Error> {
+    super::check_speeds(plan.speeds_kmh)?;
+    super::check_distinct(plan.bounds.iter().map(|b| b.name.as_str()))?;
+    if plan.contacts.is_empty() {
+        return Err(Error::InvalidRequest("give at least one contact model".into()));
+    }
+    let start = super::start_values(plan.doc, &plan.set.choice(plan.speeds_kmh[0]), plan.bounds)?;
+    let evaluate = |p: &[f64]| -> Result<Vec<(String, f64)>, Error> {
+        let overrides = super::overrides(plan.bounds, p);
+        let runs = super::evaluate_runs(
+            plan.doc,
+            &plan.set,
+            &overrides,
+            plan.road,
+            plan.speeds_kmh,
+            plan.contacts,
+            plan.dt_s,
+        )?;
+        Ok(aggregate(&runs, plan.objective))
+    };
+    let optimum = optimise(
+        plan.bounds,
+        &start,
+        &evaluate,
+        plan.objective,
+        plan.constraints,
+        plan.options,
+    )?;
+    Ok(PlannedOptimum { start, optimum })
 }

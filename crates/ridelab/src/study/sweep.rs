@@ -1,6 +1,7 @@
 //! Parameter sweeps: every point of a grid over model parameters × speeds × contact models is
 //! one ride (run in parallel); the result is one table row per run with the parameter values,
-//! the speed, the contact model and every metric of [`super::metrics`].
+//! the speed, the contact model and every metric of [`super::metrics`]. [`sweep_model`] runs a
+//! grid of a model over a [`Road`]; [`run_sweep`] takes the set and the road as functions.
 
 use super::ParamRange;
 use super::metrics::{modal_metrics, ride_metrics};
@@ -8,7 +9,7 @@ use crate::error::Error;
 #[cfg(not(feature = "rayon"))]
 use crate::par::*;
 use crate::report::table::Table;
-use crate::ride::Request;
+use crate::ride::{Request, Road, SetRule};
 use crate::road::Profile;
 use crate::road::contact::Contact;
 use crate::vehicle::validate::ModelDoc;
@@ -130,4 +131,45 @@ pub fn sweep_table(grid: &[ParamRange], runs: &[SweepRun]) -> Table {
         }
     }
     t
+}
+
+/// Checks a sweep before anything runs: the speeds ([`super::check_speeds`]), each parameter
+/// given once ([`super::check_distinct`]) and in the model's `[parameters]` (after the set of
+/// the first speed).
+pub fn check_sweep(doc: &ModelDoc, set: &SetRule, grid: &[ParamRange], speeds_kmh: &[f64]) -> Result<(), Error> {
+    super::check_speeds(speeds_kmh)?;
+    super::check_distinct(grid.iter().map(|g| g.name.as_str()))?;
+    for g in grid {
+        doc.parameter(&set.choice(speeds_kmh[0]), &g.name)?;
+    }
+    Ok(())
+}
+
+/// Every point of `grid` × `speeds_kmh` × `contacts` of the model over `road` (each speed with
+/// the set `set` gives it), checked by [`check_sweep`] first; `progress` is called after each
+/// run. The runs are in the order of [`grid_points`], speeds, contact models.
+#[allow(clippy::too_many_arguments)]
+pub fn sweep_model(
+    doc: &ModelDoc,
+    set: &SetRule,
+    road: &Road,
+    grid: &[ParamRange],
+    speeds_kmh: &[f64],
+    contacts: &[Contact],
+    dt_s: f64,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<SweepRun>, Error> {
+    check_sweep(doc, set, grid, speeds_kmh)?;
+    let choice = |s: f64| set.choice(s);
+    let road_for = |v: &Vehicle, s: f64| road.profile_for(v, s);
+    let plan = SweepPlan {
+        doc,
+        set: &choice,
+        grid,
+        speeds_kmh,
+        contacts,
+        road: &road_for,
+        dt_s,
+    };
+    run_sweep(&plan, progress)
 }
