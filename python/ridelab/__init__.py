@@ -23,15 +23,21 @@ from ._ridelab import DEFAULT_DT_S, RidelabError, __version__
 
 __all__ = [
     "DEFAULT_DT_S",
+    "CalibrationResult",
+    "OptimiseResult",
     "RidelabError",
     "Road",
     "RideResult",
     "Vehicle",
     "__version__",
+    "calibrate",
     "comfort",
     "iri",
     "models",
+    "optimise",
+    "response",
     "ride",
+    "sweep",
     "weighting_sos",
 ]
 
@@ -602,3 +608,6 @@ def iri(profile_m: Any, spacing_m: float, segment_m: float | None = None, start_
         ``start_m``, ``end_m``, ``iri_m_per_km``, ``mri_m_per_km``, ``hri_m_per_km``, ``rn``.
     """
     return _frame(_ridelab.iri(profile_m, float(spacing_m), segment_m, float(start_m)))
+
+
+from ._studies import CalibrationResult, OptimiseResult, calibrate, optimise, response, sweep  # noqa: E402

@@ -111,3 +111,40 @@ def iri(
     profile_m: npt.ArrayLike, spacing_m: float, segment_m: float | None = None, start_m: float = 0.0
 ) -> dict[str, list[float]]: ...
 def models() -> list[tuple[str, str]]: ...
+def sweep(
+    vehicle: VehicleHandle,
+    road: RoadHandle,
+    params: list[tuple[str, Any]],
+    speeds_kmh: list[float],
+    contacts: list[str],
+    set: str,
+    dt_s: float,
+) -> dict[str, list[Any]]: ...
+def optimise(
+    vehicle: VehicleHandle,
+    road: RoadHandle,
+    params: list[tuple[str, Any]],
+    objective: str,
+    constraints: list[str | tuple[str, float]],
+    speeds_kmh: list[float],
+    contacts: list[str],
+    set: str,
+    dt_s: float,
+    max_iters: int,
+) -> dict[str, Any]: ...
+def calibrate(
+    vehicle: VehicleHandle,
+    road: RoadHandle,
+    params: list[tuple[str, Any]],
+    measured_path: str | None,
+    measured_columns: dict[str, list[Any]] | None,
+    signals_path: str | None,
+    signals_text: str | None,
+    speed_kmh: float | None,
+    max_lag_s: float,
+    speed_range: tuple[float, float] | None,
+    contact: str,
+    set: str,
+    dt_s: float,
+) -> dict[str, Any]: ...
+def response(vehicle: VehicleHandle, road_class: str, speeds_kmh: list[float], set: str) -> dict[str, Any]: ...

@@ -4,6 +4,8 @@
 //! objects from the library's serde serialisation). The package `python/ridelab` wraps these
 //! handles in the documented API (DataFrames, docstrings, pickling).
 
+mod studies;
+
 use numpy::ndarray::{Array2, Array3};
 use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray1};
 use pyo3::create_exception;
@@ -894,5 +896,9 @@ fn _ridelab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(weighting_sos, m)?)?;
     m.add_function(wrap_pyfunction!(iri_py, m)?)?;
     m.add_function(wrap_pyfunction!(models, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::optimise, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::calibrate, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::response, m)?)?;
     Ok(())
 }
