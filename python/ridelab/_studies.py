@@ -179,7 +179,8 @@ def optimise(
         float(dt_s),
         int(max_iters),
     )
-    names = list(d["optimum"])
+    # In the order of the bounds (JSON objects may come back with their keys sorted).
+    names = d["parameters"]
     path = _frame(
         [
             {"evaluation": p["evaluation"], **dict(zip(names, p["params"])), "objective": p["objective"],
@@ -190,8 +191,8 @@ def optimise(
     return OptimiseResult(
         objective=d["objective"],
         objective_value=_float(d["objective_value"]),
-        optimum=d["optimum"],
-        start=d["start"],
+        optimum={n: d["optimum"][n] for n in names},
+        start={n: d["start"][n] for n in names},
         feasible=d["feasible"],
         active_constraints=d["active_constraints"],
         at_bounds=d["at_bounds"],
@@ -232,6 +233,10 @@ class CalibrationResult:
     lag_s: float | None
     #: For signals: the channels fitted (the record's column names); else None.
     channels: list[str] | None
+
+
+_PARAMETER_COLUMNS = ["name", "start", "fitted", "std_error", "identifiable", "at_bound", "bounds"]
+_MEASUREMENT_COLUMNS = ["speed_kmh", "metric", "measured", "predicted_start", "predicted_fitted", "residual"]
 
 
 def calibrate(
@@ -315,11 +320,14 @@ def calibrate(
         float(dt_s),
     )
     parameters = _frame(
-        [{**p, "std_error": _float(p["std_error"]), "bounds": tuple(p["bounds"])} for p in d["parameters"]]
+        [
+            {**{k: p[k] for k in _PARAMETER_COLUMNS}, "std_error": _float(p["std_error"]), "bounds": tuple(p["bounds"])}
+            for p in d["parameters"]
+        ]
     )
     return CalibrationResult(
         parameters=parameters,
-        measurements=_frame(d["measurements"]) if "measurements" in d else None,
+        measurements=_frame(d["measurements"])[_MEASUREMENT_COLUMNS] if "measurements" in d else None,
         rss=float(d["rss"]),
         termination=d["termination"],
         evaluations=d["evaluations"],
@@ -363,7 +371,8 @@ def response(
     v = _vehicle(vehicle)
     d = _ridelab.response(v._h, str(road_class), _list(speed_kmh, float), set)
     rows = [
-        {"speed_kmh": run["speed_kmh"], "set": run["set"], **o, "aw_m_s2": _float(o["aw_m_s2"])}
+        {"speed_kmh": run["speed_kmh"], "set": run["set"], "name": o["name"], "unit": o["unit"], "rms": o["rms"],
+         "aw_m_s2": _float(o["aw_m_s2"])}
         for run in d["runs"]
         for o in run["outputs"]
     ]

@@ -38,8 +38,9 @@ def test_sweep_equals_the_cli(cli):
     )
     runs = doc["runs"]
     assert len(df) == len(runs) == 16
-    metrics = list(runs[0]["metrics"])
-    assert list(df.columns) == ["suspension_c", "tyre_k", "speed_kmh", "contact", "set", *metrics]
+    metrics = runs[0]["metrics"]
+    assert list(df.columns[:5]) == ["suspension_c", "tyre_k", "speed_kmh", "contact", "set"]
+    assert sorted(df.columns[5:]) == sorted(metrics)
     worst, n = 0.0, 0
     for row, run in zip(df.to_dict("records"), runs):
         assert (row["contact"], row["set"]) == (run["contact"], run["set"] or "base")
@@ -67,7 +68,7 @@ def test_optimise_equals_the_cli(cli):
     worst = _close(o.objective_value, doc["objective_value"], "objective_value")
     for key in ("optimum", "start", "metrics"):
         mine, theirs = getattr(o, key), doc[key]
-        assert list(mine) == list(theirs)
+        assert sorted(mine) == sorted(theirs)
         for k in theirs:
             worst = max(worst, _close(mine[k], theirs[k], f"{key}.{k}"))
     assert len(o.path) == len(doc["path"]) > 1
@@ -132,7 +133,7 @@ def test_calibrate_recovers_the_parameter_and_equals_the_cli(cli, measured_csv):
     assert abs(fitted / TRUE_C - 1) < 1e-6 and c.rss < 1e-12, c.parameters
     # The measurements as a DataFrame fit the same.
     frame = ridelab.calibrate(
-        "golden-car", BUMP, {"suspension_c": "500:5000"}, measured=pd.read_csv(measured_csv)
+        "golden-car", BUMP, {"suspension_c": "500:5000"}, measured=pd.read_csv(measured_csv, float_precision="round_trip")
     )
     worst = max(worst, _close(frame.parameters["fitted"].iloc[0], fitted, "DataFrame fit"))
     # One speed band.

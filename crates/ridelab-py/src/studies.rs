@@ -183,6 +183,7 @@ pub(crate) fn optimise<'py>(
     let r = py.detach(|| run_optimise(&plan)).map_err(to_py)?;
     let (o, names) = (&r.optimum, bounds.iter().map(|b| &b.name));
     let v = json!({
+        "parameters": bounds.iter().map(|b| &b.name).collect::<Vec<_>>(),
         "objective": objective, "objective_value": o.objective,
         "optimum": number_map(names.clone(), &o.params),
         "start": number_map(names, &r.start),
