@@ -25,16 +25,22 @@ __all__ = [
     "DEFAULT_DT_S",
     "BatchFailed",
     "BatchResult",
+    "CalibrationResult",
+    "OptimiseResult",
     "RidelabError",
     "Road",
     "RideResult",
     "Vehicle",
     "__version__",
     "batch",
+    "calibrate",
     "comfort",
     "iri",
     "models",
+    "optimise",
+    "response",
     "ride",
+    "sweep",
     "weighting_sos",
 ]
 
@@ -620,3 +626,4 @@ def iri(profile_m: Any, spacing_m: float, segment_m: float | None = None, start_
 
 
 from ._batch import BatchFailed, BatchResult, batch  # noqa: E402  (uses _frame and _list above)
+from ._studies import CalibrationResult, OptimiseResult, calibrate, optimise, response, sweep  # noqa: E402

@@ -132,3 +132,41 @@ class BatchHandle:
     def run_job(self, index: int, key: str) -> None: ...
     def assemble(self, keys: list[str], ran: int) -> dict[str, Any]: ...
     def run(self) -> dict[str, Any]: ...
+
+def sweep(
+    vehicle: VehicleHandle,
+    road: RoadHandle,
+    params: list[tuple[str, Any]],
+    speeds_kmh: list[float],
+    contacts: list[str],
+    set: str,
+    dt_s: float,
+) -> dict[str, list[Any]]: ...
+def optimise(
+    vehicle: VehicleHandle,
+    road: RoadHandle,
+    params: list[tuple[str, Any]],
+    objective: str,
+    constraints: list[str | tuple[str, float]],
+    speeds_kmh: list[float],
+    contacts: list[str],
+    set: str,
+    dt_s: float,
+    max_iters: int,
+) -> dict[str, Any]: ...
+def calibrate(
+    vehicle: VehicleHandle,
+    road: RoadHandle,
+    params: list[tuple[str, Any]],
+    measured_path: str | None,
+    measured_columns: dict[str, list[Any]] | None,
+    signals_path: str | None,
+    signals_text: str | None,
+    speed_kmh: float | None,
+    max_lag_s: float,
+    speed_range: tuple[float, float] | None,
+    contact: str,
+    set: str,
+    dt_s: float,
+) -> dict[str, Any]: ...
+def response(vehicle: VehicleHandle, road_class: str, speeds_kmh: list[float], set: str) -> dict[str, Any]: ...
