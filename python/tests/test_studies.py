@@ -48,7 +48,8 @@ def test_sweep_equals_the_cli(cli):
         for k, v in pairs:
             worst, n = max(worst, _close(row[k], v, k)), n + 1
     print(f"sweep: {n} values, largest relative difference from the CLI: {worst:.3e}")
-    assert n > 300
+    # Every parameter, the speed and every metric of every run was compared.
+    assert n == len(runs) * (2 + 1 + len(metrics))
 
 
 def test_optimise_equals_the_cli(cli):
@@ -79,7 +80,10 @@ def test_optimise_equals_the_cli(cli):
         for name, v in zip(["suspension_c", "suspension_k"], p["params"]):
             worst = max(worst, _close(row[name], v, "path params"))
     print(f"optimise: largest relative difference from the CLI: {worst:.3e}")
-    assert o.objective_value <= o.path["objective"].iloc[0]
+    # The optimum is no worse than any feasible point the simplex visited.
+    feasible = o.path[o.path["feasible"]]
+    assert o.feasible and len(feasible) > 0
+    assert o.objective_value <= feasible["objective"].min()
 
 
 TRUE_C = 2300.0
