@@ -52,6 +52,9 @@ pub(crate) struct ReportData<'a> {
     /// Wheel base of the vehicle, m (the seat figures are drawn against the position of the
     /// middle of the wheel base).
     pub wheelbase_m: f64,
+    /// Each wheel's distance ahead of the rear-most wheel, m, in the order of the vehicle's
+    /// wheels (the tyre figures are drawn against each wheel's own position on the road).
+    pub wheel_ahead_m: Vec<f64>,
     /// Seat names (of the first run).
     pub seat_names: Vec<String>,
     /// Each seat's output index in the vehicle.
@@ -91,6 +94,10 @@ pub(crate) fn prepare<'a>(r: &RideReport<'a>) -> Result<ReportData<'a>, Error> {
         profile: p,
         runs: r.runs,
         wheelbase_m: r.vehicle.wheelbase_m(),
+        wheel_ahead_m: {
+            let rear = r.vehicle.wheels.iter().map(|w| w.x_m).fold(f64::INFINITY, f64::min);
+            r.vehicle.wheels.iter().map(|w| w.x_m - rear).collect()
+        },
         road_fits: crate::roughness::iso8608::fit_profile(p).map_err(|e| e.to_string()),
         road_roughness,
         seat_psds,

@@ -109,6 +109,7 @@ pub(crate) fn render(d: &ReportData) -> Result<String, Error> {
     let mut figures = Figures::default();
     road_figures(d, &mut figures)?;
     seat_figures(d, &mut figures)?;
+    tyre_figure(d, &mut figures)?;
     transfer_figure(d, &mut figures)?;
     comfort_against_speed(d, &mut figures)?;
     let mut all = figures.drawn;
@@ -217,6 +218,89 @@ fn seat_figures(d: &ReportData, figures: &mut Figures) -> Result<(), Error> {
     if !history.is_empty() {
         figures.add("Seat accelerations", &history, 320)?;
         figures.add("Weighted seat acceleration PSDs", &spectra, 340)?;
+    }
+    Ok(())
+}
+
+/// Each wheel's total tyre force (static load plus dynamic force) along the road at the wheel's
+/// own position, with the zero line below which a tyre would pull on the road (a tyre with
+/// `lift_off` stays on it: zero while airborne), and, when the nonlinear model ran with stops,
+/// every stop's force along the road (middle of the wheel base): the stop contacts.
+fn tyre_figure(d: &ReportData, figures: &mut Figures) -> Result<(), Error> {
+    let p = d.profile;
+    let styles = run_styles(d.runs);
+    let Some(first) = d.runs.first() else { return Ok(()) };
+    let mut panels = Vec::new();
+    for (wi, tyre) in first.tyres.iter().enumerate() {
+        let ahead = d.wheel_ahead_m.get(wi).copied().unwrap_or(0.0);
+        let mut lines = Vec::new();
+        let mut st = Vec::new();
+        for (run, style) in d.runs.iter().zip(&styles) {
+            let (Some(f), Some(t)) = (
+                run.series.as_ref().and_then(|s| s.tyre_forces_n.get(wi)),
+                run.tyres.get(wi),
+            ) else {
+                continue;
+            };
+            let step = run.speed_kmh / 3.6 * run.dt_s;
+            let at: Vec<f64> = (0..f.len()).map(|k| p.start_m + ahead + k as f64 * step).collect();
+            let total_kn: Vec<f64> = f.iter().map(|v| (t.static_force_n + v) / 1e3).collect();
+            let (x, y) = decimate(&at, &total_kn, 800);
+            lines.push(Series {
+                label: run_label(run),
+                x,
+                y,
+            });
+            st.push(*style);
+        }
+        if lines.is_empty() {
+            continue;
+        }
+        let span = (p.start_m, p.start_m + p.length_m());
+        panels.push(Panel {
+            title: format!("{}: total tyre force along the road (at the wheel)", tyre.wheel),
+            x_label: "distance [m]".into(),
+            y_label: "tyre force [kN]".into(),
+            series: lines,
+            styles: st,
+            references: vec![Series {
+                label: "0: lift-off".into(),
+                x: vec![span.0, span.1],
+                y: vec![0.0, 0.0],
+            }],
+            ..Panel::default()
+        });
+    }
+    let mut stop_lines = Vec::new();
+    for run in d.runs {
+        let Some(series) = run.series.as_ref() else { continue };
+        let step = run.speed_kmh / 3.6 * run.dt_s;
+        let mid0 = p.start_m + d.wheelbase_m / 2.0;
+        for (stop, f) in run.stops.iter().zip(&series.stop_forces_n) {
+            if stop.engagements == 0 {
+                continue;
+            }
+            let at: Vec<f64> = (0..f.len()).map(|k| mid0 + k as f64 * step).collect();
+            let kn: Vec<f64> = f.iter().map(|v| v / 1e3).collect();
+            let (x, y) = decimate(&at, &kn, 800);
+            stop_lines.push(Series {
+                label: format!("{} {} stop, {}", stop.element, stop.side, run_label(run)),
+                x,
+                y,
+            });
+        }
+    }
+    if !stop_lines.is_empty() {
+        panels.push(Panel {
+            title: "stop forces along the road (middle of the wheel base): the stop contacts".into(),
+            x_label: "distance [m]".into(),
+            y_label: "stop force [kN]".into(),
+            series: stop_lines,
+            ..Panel::default()
+        });
+    }
+    if !panels.is_empty() {
+        figures.add("Tyre forces and stop contacts", &panels, 300)?;
     }
     Ok(())
 }
@@ -343,9 +427,12 @@ fn table(head: &[&str], rows: &[Vec<String>]) -> String {
 
 fn page(r: &ReportData, figures: &[Figure]) -> String {
     // The tables of every run, one under the other, each row led by its run.
-    let tables: [fn(&Ride) -> super::rows::Rows; 6] = [
+    let tables: [fn(&Ride) -> super::rows::Rows; 9] = [
         super::rows::seats,
         super::rows::tyres,
+        super::rows::contacts,
+        super::rows::stops,
+        super::rows::dampers,
         super::rows::axles,
         super::rows::working_space,
         super::rows::segments,
@@ -394,11 +481,16 @@ svg{{max-width:100%;height:auto}}details{{margin:0.5em 0 1.5em}}summary{{cursor:
     let _ = write!(
         html,
         "<h1>{}</h1>\n<p>{} m of road, {} run(s). Seat values per ISO 2631-1 (a_w with the seat's \
-weighting, VDV, MTVV τ = 1 s, Annex C labels); tyre forces about the static load; a lost contact \
-is reported, not modelled (linear model).</p>\n",
+weighting, VDV, MTVV τ = 1 s, Annex C labels); tyre forces about the static load; {}.</p>\n",
         escape(&title),
         format_args!("{:.1}", r.profile.length_m()),
-        r.runs.len()
+        r.runs.len(),
+        if r.runs.iter().any(|run| run.nonlinear) {
+            "the nonlinear model ran: tyres with lift_off leave the road and land, stops and nonlinear dampers act \
+             (their tables below)"
+        } else {
+            "a lost contact is reported, not modelled (linear model)"
+        }
     );
     match &r.road_roughness {
         Ok(overall) => {

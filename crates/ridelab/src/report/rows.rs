@@ -131,6 +131,87 @@ pub fn tyres(r: &Ride) -> Rows {
     t
 }
 
+/// How every tyre with `lift_off` kept to the road (nonlinear rides), times in ms.
+pub fn contacts(r: &Ride) -> Rows {
+    let mut t = Rows::new(
+        "Tyre contact (lift-off)",
+        &[
+            ("wheel", "wheel"),
+            ("lift_offs", "lift-offs"),
+            ("airborne_ms", "airborne [ms]"),
+            ("longest_flight_ms", "longest flight [ms]"),
+        ],
+    );
+    t.rows = r
+        .tyres
+        .iter()
+        .filter_map(|y| {
+            let c = y.contact.as_ref()?;
+            Some(vec![
+                y.wheel.clone(),
+                c.lift_offs.to_string(),
+                num(c.airborne_s * 1e3, 4),
+                num(c.longest_flight_s * 1e3, 4),
+            ])
+        })
+        .collect();
+    t
+}
+
+/// Every bump and rebound stop (nonlinear rides): engagements, time engaged (ms), peak force.
+pub fn stops(r: &Ride) -> Rows {
+    let mut t = Rows::new(
+        "Stops",
+        &[
+            ("element", "element"),
+            ("side", "side"),
+            ("clearance_mm", "clearance [mm]"),
+            ("engagements", "engagements"),
+            ("engaged_ms", "engaged [ms]"),
+            ("peak_force_n", "peak force [N]"),
+        ],
+    );
+    t.rows = r
+        .stops
+        .iter()
+        .map(|s| {
+            vec![
+                s.element.clone(),
+                s.side.into(),
+                num(s.clearance_m * 1e3, 4),
+                s.engagements.to_string(),
+                num(s.engaged_s * 1e3, 4),
+                num(s.peak_force_n, 4),
+            ]
+        })
+        .collect();
+    t
+}
+
+/// Every bilinear or tabulated damper (nonlinear rides): peak force in compression and rebound.
+pub fn dampers(r: &Ride) -> Rows {
+    let mut t = Rows::new(
+        "Dampers",
+        &[
+            ("element", "element"),
+            ("peak_compression_force_n", "peak compression force [N]"),
+            ("peak_rebound_force_n", "peak rebound force [N]"),
+        ],
+    );
+    t.rows = r
+        .dampers
+        .iter()
+        .map(|d| {
+            vec![
+                d.element.clone(),
+                num(d.peak_compression_force_n, 4),
+                num(d.peak_rebound_force_n, 4),
+            ]
+        })
+        .collect();
+    t
+}
+
 /// Dynamic force of every axle (wheels at one longitudinal position).
 pub fn axles(r: &Ride) -> Rows {
     let mut t = Rows::new(

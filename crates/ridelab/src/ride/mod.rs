@@ -65,6 +65,10 @@ pub fn run(request: &Request) -> Result<Ride, Error> {
         linear,
     } = *request;
     request.check()?;
+    // Every wheel's tyre force is computed: outputs from `declared` on are the ones added for
+    // wheels whose tyre the model declares no force output on (`summary::with_tyre_outputs`).
+    let declared = vehicle.outputs.len();
+    let vehicle = &*summary::with_tyre_outputs(vehicle);
     let v = speed_kmh / 3.6;
     let wheelbase = vehicle.wheelbase_m();
     let length = profile.length_m();
@@ -103,8 +107,11 @@ pub fn run(request: &Request) -> Result<Ride, Error> {
     };
     let (x0, dx) = (profile.start_m + wheelbase, profile.spacing_m);
     let elevation = |x: f64, wheel: usize| Profile::elevation_at(&tracks[wheel], profile.start_m, dx, x + x0);
-    let outcome = if vehicle.is_nonlinear() && !linear {
-        let outcome = nonlinear::drive(vehicle, &asm, &ss, elevation, v, duration_s, dt_s, &mut sink)?;
+    let nonlinear = vehicle.is_nonlinear() && !linear;
+    let outcome = if nonlinear {
+        let outcome = nonlinear::drive(
+            vehicle, &asm, &ss, elevation, v, duration_s, dt_s, record_all, &mut sink,
+        )?;
         warnings.push(format!(
             "the nonlinear model ran (lift-off, stops, spring tables, bilinear or tabulated dampers): {} events, {} of {} steps \
              active; --linear forces the linear one",
@@ -139,7 +146,7 @@ pub fn run(request: &Request) -> Result<Ride, Error> {
         .iter()
         .map(|&(wi, i)| {
             let cam = contact.cam(&tyre_context(wi)).ok().flatten();
-            let mut t = summary::tyre_result(vehicle, summary, (wi, i), asm.static_tyre_force_n[wi], cam);
+            let mut t = summary::tyre_result(vehicle, summary, declared, (wi, i), asm.static_tyre_force_n[wi], cam);
             t.contact = outcome.as_ref().and_then(|o| nonlinear::contact_result(o, wi));
             if let Some(c) = &t.contact {
                 // A tyre that can lift off never pulls (its least total force is 0 up to
@@ -183,12 +190,22 @@ pub fn run(request: &Request) -> Result<Ride, Error> {
             segments::cut(&track, seg, &seat_series, &force_series, &road)
         }
     };
-    let outputs = summary::output_stats(vehicle, summary);
-    let series = record_all.then(|| Series {
-        dt_s,
-        outputs: std::mem::take(&mut sink.series),
-        weighted_seats_m_s2: weighted,
-    });
+    let outputs = summary::output_stats(vehicle, summary, declared);
+    let series = if record_all {
+        let tyre_forces_n = tyre_series.iter().map(|(_, s)| s.to_vec()).collect();
+        let mut all = std::mem::take(&mut sink.series);
+        // Recording keeps every output in order: the model's own come first.
+        all.truncate(declared);
+        Some(Series {
+            dt_s,
+            outputs: all,
+            weighted_seats_m_s2: weighted,
+            tyre_forces_n,
+            stop_forces_n: outcome.map(|o| o.stop_forces_n).unwrap_or_default(),
+        })
+    } else {
+        None
+    };
     Ok(Ride {
         speed_kmh,
         set: vehicle.set.clone(),
@@ -196,6 +213,7 @@ pub fn run(request: &Request) -> Result<Ride, Error> {
         road_length_m: length,
         duration_s,
         dt_s,
+        nonlinear,
         warnings,
         seats,
         tyres,

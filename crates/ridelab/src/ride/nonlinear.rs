@@ -32,11 +32,14 @@ pub(super) struct Outcome {
     /// Each solver element's largest and smallest force on the grid, N: a stop's force (its
     /// deviation: the linear model has no stop), a damper's held force plus its deviation.
     pub force_range_n: Vec<(f64, f64)>,
+    /// Every stop's force on the grid (a magnitude, ≥ 0), in the order of the stops among the
+    /// solver elements, when asked for; else empty.
+    pub stop_forces_n: Vec<Vec<f64>>,
 }
 
 /// Drives `vehicle` over `road(x, wheel)` as [`super::grid::drive`] does, with its nonlinear
-/// elements, feeding every step's outputs to `sink`. Starts from equilibrium on the first
-/// sample's road heights.
+/// elements, feeding every step's outputs to `sink` and, with `record_stops`, keeping every
+/// stop's force. Starts from equilibrium on the first sample's road heights.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn drive<R, S>(
     vehicle: &Vehicle,
@@ -46,6 +49,7 @@ pub(super) fn drive<R, S>(
     speed_mps: f64,
     duration_s: f64,
     dt_s: f64,
+    record_stops: bool,
     sink: &mut S,
 ) -> Result<Outcome, Error>
 where
@@ -105,6 +109,19 @@ where
         u_next: vec![0.0; nu],
         y: DVector::zeros(ny),
         force_range_n: vec![(f64::NEG_INFINITY, f64::INFINITY); rates.len()],
+        stop_sides: origins
+            .iter()
+            .map(|o| match o.role {
+                Role::Stop(side) if record_stops => Some(side),
+                _ => None,
+            })
+            .collect(),
+        // One series per kept stop, in the order of `stop_sides`.
+        stop_forces_n: origins
+            .iter()
+            .filter(|o| record_stops && matches!(o.role, Role::Stop(_)))
+            .map(|_| Vec::with_capacity(n_steps))
+            .collect(),
         rates,
         sink,
     };
@@ -115,6 +132,7 @@ where
         duration_s: (n_steps - 1) as f64 * dt_s,
         laws,
         force_range_n: adapter.force_range_n,
+        stop_forces_n: adapter.stop_forces_n,
     })
 }
 
@@ -140,6 +158,9 @@ struct Outputs<'a, F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> {
     y: DVector<f64>,
     rates: Vec<Option<Rate>>,
     force_range_n: Vec<(f64, f64)>,
+    /// The side of every solver element that is a stop whose force is kept.
+    stop_sides: Vec<Option<StopSide>>,
+    stop_forces_n: Vec<Vec<f64>>,
     sink: &'a mut S,
 }
 
@@ -172,6 +193,19 @@ impl<F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> NonlinearSink for Outputs
                 None => deviation_n[j],
             };
             *range = (range.0.max(f), range.1.min(f));
+        }
+        let stops = self
+            .stop_sides
+            .iter()
+            .enumerate()
+            .filter_map(|(j, s)| s.map(|s| (j, s)));
+        for ((j, side), series) in stops.zip(&mut self.stop_forces_n) {
+            // A stop's force is its whole deviation (the linear model has no stop); a rebound
+            // stop pulls (negative force), kept as a magnitude.
+            series.push(match side {
+                StopSide::Compression => deviation_n[j],
+                StopSide::Rebound => -deviation_n[j],
+            });
         }
     }
 }

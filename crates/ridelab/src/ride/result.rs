@@ -28,12 +28,16 @@ pub struct Ride {
     pub duration_s: f64,
     /// Step, s.
     pub dt_s: f64,
+    /// The nonlinear model ran (the vehicle has nonlinear elements and the request did not ask
+    /// for the linear one).
+    pub nonlinear: bool,
     /// What the run could not represent well (see [`super::sampling_warnings`]); the results
     /// stand, but say these next to them.
     pub warnings: Vec<String>,
     /// Seat outputs with their weighting.
     pub seats: Vec<SeatResult>,
-    /// Tyre-force outputs.
+    /// Every wheel's tyre force, in the order of the vehicle's wheels (computed whether or not
+    /// the model declares a force output on the tyre).
     pub tyres: Vec<TyreResult>,
     /// Axles (wheels grouped by longitudinal position).
     pub axles: Vec<AxleResult>,
@@ -65,6 +69,12 @@ pub struct Series {
     /// Every seat's weighted acceleration (the signal its running r.m.s., MTVV and VDV come
     /// from), in the order of [`Ride::seats`], m/s².
     pub weighted_seats_m_s2: Vec<Vec<f64>>,
+    /// Every wheel's dynamic tyre force (total force minus the static load), in the order of
+    /// [`Ride::tyres`], N.
+    pub tyre_forces_n: Vec<Vec<f64>>,
+    /// Every stop's force (≥ 0 while engaged, else 0; a rebound stop's as a magnitude), in the
+    /// order of [`Ride::stops`], N; empty when the linear model ran.
+    pub stop_forces_n: Vec<Vec<f64>>,
 }
 
 /// Statistics of one output over a ride.
@@ -97,8 +107,9 @@ pub struct SeatResult {
 pub struct TyreResult {
     /// Wheel name.
     pub wheel: String,
-    /// Output name of its tyre force.
-    pub output: String,
+    /// Name of the model's force output on this tyre; `None` when the model declares none (the
+    /// force is computed all the same).
+    pub output: Option<String>,
     /// Static tyre force, N.
     pub static_force_n: f64,
     /// Standard deviation of the dynamic tyre force about its mean (σ_F), N.

@@ -5,8 +5,34 @@ use super::result::{AxleResult, OutputStats, TyreResult, WorkingSpace};
 use crate::dynamics::Summary;
 use crate::error::Error;
 use crate::road::cams::TandemCam;
-use crate::vehicle::Vehicle;
-use crate::vehicle::model::Quantity;
+use crate::vehicle::model::{Output, Quantity};
+use crate::vehicle::{Target, Vehicle};
+use std::borrow::Cow;
+
+/// The vehicle with a tyre-force output on every wheel: the model's own outputs first, in their
+/// order, then one for each wheel whose tyre the model declares no force output on (named
+/// `<wheel> tyre force`, not part of [`super::Ride::outputs`]), so every wheel gets tyre results.
+pub(super) fn with_tyre_outputs(vehicle: &Vehicle) -> Cow<'_, Vehicle> {
+    let declared = |tyre: usize| {
+        vehicle
+            .outputs
+            .iter()
+            .any(|o| o.quantity == Quantity::Force && o.target == Target::Element(tyre))
+    };
+    if vehicle.wheels.iter().all(|w| declared(w.tyre)) {
+        return Cow::Borrowed(vehicle);
+    }
+    let mut all = vehicle.clone();
+    for w in vehicle.wheels.iter().filter(|w| !declared(w.tyre)) {
+        all.outputs.push(Output {
+            name: format!("{} tyre force", w.name),
+            quantity: Quantity::Force,
+            target: Target::Element(w.tyre),
+            weighting: None,
+        });
+    }
+    Cow::Owned(all)
+}
 
 /// The tyre-force output of every wheel that has one: `(wheel index, output index)`.
 pub(super) fn tyre_outputs(vehicle: &Vehicle) -> Vec<(usize, usize)> {
@@ -18,7 +44,7 @@ pub(super) fn tyre_outputs(vehicle: &Vehicle) -> Vec<(usize, usize)> {
             let i = vehicle
                 .outputs
                 .iter()
-                .position(|o| o.quantity == Quantity::Force && o.target == crate::vehicle::Target::Element(w.tyre))?;
+                .position(|o| o.quantity == Quantity::Force && o.target == Target::Element(w.tyre))?;
             Some((wi, i))
         })
         .collect()
@@ -26,10 +52,11 @@ pub(super) fn tyre_outputs(vehicle: &Vehicle) -> Vec<(usize, usize)> {
 
 /// The dynamic tyre force of a wheel: its static load `static_n`, the standard deviation of its
 /// tyre-force output `i` about the output's mean (`√(rms² − mean²)`), and the smallest total
-/// force.
+/// force. Outputs from `declared` on are the ones [`with_tyre_outputs`] added: no output name.
 pub(super) fn tyre_result(
     vehicle: &Vehicle,
     summary: &Summary,
+    declared: usize,
     (wheel, i): (usize, usize),
     static_n: f64,
     cam: Option<TandemCam>,
@@ -38,7 +65,7 @@ pub(super) fn tyre_result(
     let min_total_force_n = static_n + summary.min[i];
     TyreResult {
         wheel: vehicle.wheels[wheel].name.clone(),
-        output: vehicle.outputs[i].name.clone(),
+        output: (i < declared).then(|| vehicle.outputs[i].name.clone()),
         static_force_n: static_n,
         dynamic_force_std_n: std_n,
         dynamic_load_coefficient: std_n / static_n,
@@ -49,10 +76,10 @@ pub(super) fn tyre_result(
     }
 }
 
-/// r.m.s. and peak of every output of `vehicle` from a run's statistics.
-pub(super) fn output_stats(vehicle: &Vehicle, summary: &Summary) -> Vec<OutputStats> {
-    vehicle
-        .outputs
+/// r.m.s. and peak of the first `declared` outputs of `vehicle` (the model's own) from a run's
+/// statistics.
+pub(super) fn output_stats(vehicle: &Vehicle, summary: &Summary, declared: usize) -> Vec<OutputStats> {
+    vehicle.outputs[..declared]
         .iter()
         .enumerate()
         .map(|(i, o)| OutputStats {

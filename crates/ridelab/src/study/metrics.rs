@@ -2,7 +2,13 @@
 //! `SEAT.aw_m_s2`, `SEAT.vdv_m_s175`, `SEAT.mtvv_m_s2`, `WHEEL.dynamic_force_std_n`,
 //! `WHEEL.dynamic_load_coefficient`,
 //! `OUTPUT.rms`, `OUTPUT.peak` (names as in the model), and the undamped natural frequencies
-//! `mode1_hz`, `mode2_hz`, … of the model.
+//! `mode1_hz`, `mode2_hz`, … of the model. A run of the nonlinear model adds, with the field
+//! names of [`crate::ride::ContactResult`], [`crate::ride::StopResult`] and
+//! [`crate::ride::DamperResult`]: `WHEEL.lift_offs`, `WHEEL.airborne_s`,
+//! `WHEEL.longest_flight_s` for a tyre with `lift_off`; `ELEMENT.SIDE_stop.engagements`,
+//! `….engaged_s`, `….peak_force_n` for a stop (`SIDE` `compression` or `rebound`); and
+//! `ELEMENT.peak_compression_force_n`, `ELEMENT.peak_rebound_force_n` for a bilinear or tabulated
+//! damper.
 
 use crate::error::Error;
 use crate::ride::Ride;
@@ -37,6 +43,24 @@ pub fn ride_metrics(r: &Ride) -> Vec<(String, f64)> {
     for o in &r.outputs {
         m.push((format!("{}.rms", o.name), o.rms));
         m.push((format!("{}.peak", o.name), o.peak));
+    }
+    for (t, c) in r.tyres.iter().filter_map(|t| t.contact.as_ref().map(|c| (t, c))) {
+        m.push((format!("{}.lift_offs", t.wheel), c.lift_offs as f64));
+        m.push((format!("{}.airborne_s", t.wheel), c.airborne_s));
+        m.push((format!("{}.longest_flight_s", t.wheel), c.longest_flight_s));
+    }
+    for s in &r.stops {
+        let stop = format!("{}.{}_stop", s.element, s.side);
+        m.push((format!("{stop}.engagements"), s.engagements as f64));
+        m.push((format!("{stop}.engaged_s"), s.engaged_s));
+        m.push((format!("{stop}.peak_force_n"), s.peak_force_n));
+    }
+    for d in &r.dampers {
+        m.push((
+            format!("{}.peak_compression_force_n", d.element),
+            d.peak_compression_force_n,
+        ));
+        m.push((format!("{}.peak_rebound_force_n", d.element), d.peak_rebound_force_n));
     }
     m
 }

@@ -254,6 +254,45 @@ impl Output {
 }
 
 impl Vehicle {
+    /// How the linear model (`modes`, `ss`, the spectral method, `ride --linear`) holds each
+    /// element with a nonlinear law: `(element, what it holds)`, in the order of the elements;
+    /// empty for a linear model.
+    pub fn linearisation(&self) -> Vec<(String, String)> {
+        self.elements
+            .iter()
+            .filter(|e| !e.nonlinear.is_linear())
+            .map(|e| {
+                let n = &e.nonlinear;
+                let mut held = Vec::new();
+                if n.stiffness_table.is_some() {
+                    held.push(format!(
+                        "spring table at its slope at the static point, {} N/m",
+                        e.stiffness_n_m
+                    ));
+                }
+                if let Some((compression, rebound)) = n.bilinear_damping {
+                    held.push(format!(
+                        "damper at the mean {} N·s/m of compression {compression} and rebound {rebound} N·s/m",
+                        e.damping_n_s_m
+                    ));
+                }
+                if n.damping_table.is_some() {
+                    held.push(format!(
+                        "damper table at its slope at zero velocity, {} N·s/m",
+                        e.damping_n_s_m
+                    ));
+                }
+                if n.stops.is_some() {
+                    held.push("stops left out (open)".to_string());
+                }
+                if n.lift_off {
+                    held.push("tyre always on the road (no lift-off)".to_string());
+                }
+                (e.name.clone(), held.join("; "))
+            })
+            .collect()
+    }
+
     /// True when some element has a nonlinear law.
     pub fn is_nonlinear(&self) -> bool {
         self.elements.iter().any(|e| !e.nonlinear.is_linear())

@@ -107,7 +107,9 @@ fn ride_on_a_sine_road_equals_the_frequency_response_for_every_built_in_model() 
             .map(|i| a * (2.0 * std::f64::consts::PI * i as f64 * dx / lambda).sin())
             .collect();
         let p = Profile::pair(0.0, dx, z.clone(), z).unwrap();
-        let ride = run(&Request::new(&v, &p, speed_kmh).record(Record::Series)).unwrap();
+        // The frequency response is the linear model's: a model with nonlinear elements
+        // (full-car-8dof-kumar) runs its linear one here.
+        let ride = run(&Request::new(&v, &p, speed_kmh).record(Record::Series).linear(true)).unwrap();
         let series = ride.series.as_ref().unwrap().outputs.clone();
         let f = vel / lambda;
         let h = freqresp(&ss, f).unwrap();
@@ -274,6 +276,86 @@ fn a_tyre_with_lift_off_leaves_the_road_over_a_step_and_never_pulls() {
 }
 
 #[test]
+fn the_kumar_car_run_linear_is_the_source_s_linear_model_bit_for_bit() {
+    // full-car-8dof-kumar's nonlinear elements hold the source's linear values: its bilinear
+    // dampers' mean is the source's damping, its tyres in contact and its stops open are the
+    // source's tyres and nothing. `--linear` must therefore be the source's model exactly.
+    let text = ridelab::vehicle::BUILT_IN
+        .iter()
+        .find(|(n, _)| *n == "full-car-8dof-kumar")
+        .unwrap()
+        .1;
+    let source = text
+        .replace(
+            "damping_n_s_m = { compression = \"front_c_compression\", rebound = \"front_c_rebound\" }",
+            "damping_n_s_m = 2460.0",
+        )
+        .replace(
+            "damping_n_s_m = { compression = \"rear_c_compression\", rebound = \"rear_c_rebound\" }",
+            "damping_n_s_m = 2281.0",
+        )
+        .lines()
+        .filter(|l| !l.starts_with("stops = ") && *l != "lift_off = true")
+        .collect::<Vec<_>>()
+        .join("\n");
+    let (linear, nonlinear) = (common::from_text(&source).0, common::built_in("full-car-8dof-kumar"));
+    assert!(!linear.is_nonlinear() && nonlinear.is_nonlinear());
+    let road = ridelab::road::events::Event::parse("half-sine:0.05,1.0").unwrap();
+    for speed in [10.0, 40.0, 80.0] {
+        let profile =
+            ridelab::ride::event_profile(&road, &nonlinear, &ridelab::ride::RideSettings::at_speed(speed)).unwrap();
+        let a = run(&Request::new(&linear, &profile, speed).record(Record::Series)).unwrap();
+        let b = run(&Request::new(&nonlinear, &profile, speed)
+            .record(Record::Series)
+            .linear(true))
+        .unwrap();
+        assert_eq!(a.series.unwrap().outputs, b.series.unwrap().outputs, "{speed} km/h");
+        assert!(!b.nonlinear);
+    }
+}
+
+#[test]
+fn every_wheel_gets_tyre_results_whether_or_not_the_model_declares_its_tyre_force() {
+    // The quarter car without its tyre-force output, linear and with lift-off, over the step:
+    // the same tyre results as with the output, and the output list is the model's.
+    let road = Profile::single(0.0, 0.05, (0..801).map(|i| if i >= 200 { 0.1 } else { 0.0 }).collect()).unwrap();
+    let strip = |text: &str| {
+        let start = text
+            .find("[[outputs]]\nname = \"tyre_force\"")
+            .expect("the quarter car's tyre output");
+        let end = text[start + 1..]
+            .find("[[outputs]]")
+            .map_or(text.len(), |e| start + 1 + e);
+        format!("{}{}", &text[..start], &text[end..])
+    };
+    let lift = common::QUARTER_CAR.replacen("stiffness_n_m = \"kt\"", "stiffness_n_m = \"kt\"\nlift_off = true", 1);
+    for text in [common::QUARTER_CAR.to_string(), lift] {
+        let with = common::from_text(&text).0;
+        let without = common::from_text(&strip(&text)).0;
+        assert_eq!(without.outputs.len() + 1, with.outputs.len());
+        let a = run(&Request::new(&with, &road, 60.0).record(Record::Series)).unwrap();
+        let b = run(&Request::new(&without, &road, 60.0).record(Record::Series)).unwrap();
+        let (ta, tb) = (&a.tyres[0], &b.tyres[0]);
+        assert_eq!(ta.output.as_deref(), Some("tyre_force"));
+        assert_eq!(tb.output, None);
+        assert_eq!(b.outputs.len(), without.outputs.len());
+        assert_eq!(b.series.as_ref().unwrap().outputs.len(), without.outputs.len());
+        for (x, y) in [
+            (ta.dynamic_force_std_n, tb.dynamic_force_std_n),
+            (ta.min_total_force_n, tb.min_total_force_n),
+        ] {
+            assert!((x - y).abs() <= 1e-12 * ta.static_force_n, "{ta:?} vs {tb:?}");
+        }
+        assert_eq!((ta.lost_contact, &ta.contact), (tb.lost_contact, &tb.contact));
+        let force = &a.series.as_ref().unwrap().outputs[a.outputs.iter().position(|o| o.name == "tyre_force").unwrap()];
+        assert_eq!(&a.series.as_ref().unwrap().tyre_forces_n[0], force);
+        let hidden = &b.series.as_ref().unwrap().tyre_forces_n[0];
+        let worst = force.iter().zip(hidden).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+        assert!(worst <= 1e-9 * ta.static_force_n, "{worst} N");
+    }
+}
+
+#[test]
 fn a_lift_off_tyre_that_stays_on_the_road_rides_as_the_linear_model() {
     let v = lift_off_quarter_car();
     let (p, _) = generate(&RoadSpec::class('A', 200.0, 0.05, 1, 3).unwrap()).unwrap();
@@ -398,6 +480,33 @@ fn with_stops_and_an_asymmetric_damper_the_outputs_carry_the_element_laws() {
             && (d.peak_rebound_force_n - extension).abs() <= 1e-9 * scale,
         "{d:?}: {compression} N, {extension} N"
     );
+    // The recorded stop forces are the same laws on the grid.
+    let kept = &r.series.as_ref().unwrap().stop_forces_n;
+    assert_eq!(kept.len(), 2);
+    for (series, grid) in kept.iter().zip([&bump as &dyn Fn(usize) -> f64, &rebound]) {
+        let worst = (0..n).map(|k| (series[k] - grid(k)).abs()).fold(0.0, f64::max);
+        assert!(worst <= 1e-9 * scale, "recorded stop force off its law by {worst} N");
+    }
+    // The report draws the tyre force with its zero line and the stop forces, and tabulates the
+    // stops and dampers.
+    let html = ridelab::report::html::ride_report(&ridelab::report::html::RideReport {
+        vehicle_name: "quarter",
+        road_name: "step",
+        vehicle: &v,
+        profile: &road,
+        runs: std::slice::from_ref(&r),
+    })
+    .unwrap();
+    for shown in [
+        "Tyre forces and stop contacts",
+        "0: lift-off",
+        "stop forces along the road",
+        "suspension compression stop",
+        "<h2>Stops</h2>",
+        "<h2>Dampers</h2>",
+    ] {
+        assert!(html.contains(shown), "the report lacks {shown:?}");
+    }
     let json = serde_json::to_value(&r).unwrap();
     assert_eq!(json["stops"][0]["side"], "compression");
     assert!(json["dampers"][0]["peak_rebound_force_n"].as_f64().unwrap() > 0.0);

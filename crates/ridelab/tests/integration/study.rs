@@ -84,6 +84,64 @@ fn a_sweep_point_equals_the_single_ride() {
     }
 }
 
+#[test]
+fn a_sweep_of_a_stop_clearance_runs_the_nonlinear_model_and_names_its_results() {
+    // The quarter car with a lift-off tyre, a bump stop whose clearance is a parameter and a
+    // bilinear damper, over a 6 cm step at 40 km/h: each sweep point is the single nonlinear
+    // ride at that clearance, and its stop, contact and damper results are metrics.
+    let text = QUARTER_CAR
+        .replacen("kt = 160000.0\n", "kt = 160000.0\nbump = 0.02\n", 1)
+        .replacen("stiffness_n_m = \"kt\"", "stiffness_n_m = \"kt\"\nlift_off = true", 1)
+        .replacen(
+            "damping_n_s_m = \"cs\"",
+            "damping_n_s_m = { compression = 500.0, rebound = 1500.0 }\n\
+             stops = { compression_m = \"bump\", stiffness_n_m = 2e5 }",
+            1,
+        );
+    let doc = ModelDoc::parse(&text, ridelab::error::Origin::Text).unwrap();
+    let grid = [ParamRange::parse("bump=0.005,0.01,0.5").unwrap()];
+    let road = ridelab::road::Profile::single(
+        0.0,
+        0.005,
+        (0..2001).map(|i| if i >= 400 { 0.06 } else { 0.0 }).collect(),
+    )
+    .unwrap();
+    let set = |_: f64| SetChoice::Base;
+    let road_for = |_: &ridelab::vehicle::Vehicle, _: f64| Ok(road.clone());
+    let plan = SweepPlan {
+        doc: &doc,
+        set: &set,
+        grid: &grid,
+        speeds_kmh: &[40.0],
+        contacts: &[Contact::Point],
+        road: &road_for,
+        dt_s: 1e-3,
+    };
+    let runs = run_sweep(&plan, &|| {}).unwrap();
+    let peaks: Vec<f64> = runs
+        .iter()
+        .map(|r| pick(&r.metrics, "suspension.compression_stop.peak_force_n").unwrap())
+        .collect();
+    eprintln!("bump stop peak force at 5, 10, 500 mm clearance: {peaks:?} N");
+    assert!(peaks[0] > peaks[1] && peaks[1] > 0.0 && peaks[2] == 0.0, "{peaks:?}");
+    for (run, bump) in runs.iter().zip([0.005, 0.01, 0.5]) {
+        let v = doc.resolve_with(&SetChoice::Base, &[("bump".into(), bump)]).unwrap();
+        let single = ridelab::ride::run(&Request::new(&v, &road, 40.0)).unwrap();
+        assert!(single.nonlinear);
+        // The sweep's metrics: the ride's, then the model's natural frequencies.
+        let of_ride = ride_metrics(&single);
+        assert_eq!(run.metrics[..of_ride.len()], of_ride, "{bump} m");
+        for name in [
+            "wheel.lift_offs",
+            "wheel.airborne_s",
+            "suspension.peak_rebound_force_n",
+            "suspension.compression_stop.engaged_s",
+        ] {
+            pick(&run.metrics, name).unwrap();
+        }
+    }
+}
+
 /// Body acceleration variance of the quarter car on a road of white velocity spectrum (ISO 8608
 /// waviness 2): σ² = π²·Gd(n₀)·n₀²·V·(c²·kt + ks²·(ms + mu)) / (c·ms²), from the H₂ norm of its
 /// transfer function (Lyapunov equation solved symbolically); minimum at c* = ks·√((ms+mu)/kt).
