@@ -333,6 +333,11 @@ pub fn report(vehicle: &str, road: &str, runs: &[Ride], warnings: &[String], for
         if !r.working_space.is_empty() {
             print(&rows::working_space(r))?;
         }
+        for t in [rows::contacts(r), rows::stops(r), rows::dampers(r)] {
+            if !t.rows.is_empty() {
+                print(&t)?;
+            }
+        }
         if r.tyres.iter().any(|t| t.lost_contact && t.contact.is_none()) {
             outln!("note: a tyre would have to pull on the road; the linear model cannot represent the lift-off")?;
         }

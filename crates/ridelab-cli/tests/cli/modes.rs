@@ -22,6 +22,24 @@ fn modes_json_has_the_documented_keys() {
 }
 
 #[test]
+fn modes_of_a_nonlinear_model_say_how_the_linear_model_holds_each_element() {
+    let v = ridelab(&["modes", "full-car-8dof-kumar"]).format_json();
+    let held = v["linearised"].as_array().unwrap();
+    assert_eq!(held.len(), 8, "{held:?}");
+    assert_eq!(held[0]["element"], "front_left_suspension");
+    let how = held[0]["held"].as_str().unwrap();
+    assert!(
+        how.contains("mean 2460 N·s/m of compression 1230 and rebound 3690") && how.contains("stops left out"),
+        "{how}"
+    );
+    assert_eq!(held[1]["held"], "tyre always on the road (no lift-off)");
+    let text = ridelab(&["modes", "full-car-8dof-kumar"]).ok().stdout;
+    assert!(text.contains("note: the modes are the linear model's"), "{text}");
+    let linear = ridelab(&["modes", "golden-car"]).format_json();
+    assert_eq!(linear["linearised"], serde_json::json!([]));
+}
+
+#[test]
 fn overdamped_modes_have_no_damped_frequency() {
     let v = ridelab(&["modes", "half-car-mendes"]).format_json();
     let over: Vec<&Value> = v["modes"]

@@ -214,7 +214,8 @@ fn ride_runs_every_contact_model_at_every_speed_with_segments_and_a_report() {
     );
     let html = std::fs::read_to_string(&report).unwrap();
     assert!(html.starts_with("<!DOCTYPE html>") && html.trim_end().ends_with("</html>"));
-    assert_eq!(html.matches("<figure class=\"plot\">").count(), 6);
+    assert_eq!(html.matches("<figure class=\"plot\">").count(), 7);
+    assert!(html.contains("Tyre forces and stop contacts") && html.contains("0: lift-off"));
     assert!(html.contains("Segments") && html.contains("90 km/h, cams"));
 }
 
