@@ -18,7 +18,15 @@ Wk in ridelab and with scipy.signal.sosfilt on the same second-order sections, a
 frequency-domain weighting with numpy.fft and the Annex A formula written out here, and compares
 running r.m.s./MTVV and VDV computed with NumPy.
 
-Usage: python3 bench/peers.py [--job simulate|comfort|all] [--model NAME] [--steps N] [--speed KMH] [--skip-lsim]
+A fourth job (--job nonlinear) checks the nonlinear solver against an independent integrator: the
+quarter car of the tests (crates/ridelab/tests/data/quarter-car.toml) thrown off the road by a
+10 cm step (tyre with lift-off), and the same car with an asymmetric damper, bump and rebound
+stops and lift-off through a pothole, written out here as an ODE and solved by
+scipy.integrate.solve_ivp (Radau, rtol 1e-10, with an event per contact, damper and stop
+switch, restarted at each), on the input ridelab uses (the road sampled at the steps, linear
+between them). It compares every output's r.m.s. and peak and the times.
+
+Usage: python3 bench/peers.py [--job simulate|comfort|road|nonlinear|all] [--model NAME] [--steps N] [--speed KMH] [--skip-lsim]
 Installs numpy and scipy with pip when they are missing. On machines that set
 OPENBLAS_CORETYPE/OPENBLAS_L2_SIZE, run it as `env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE ...`
 to let NumPy use its fastest kernels.
@@ -26,6 +34,7 @@ to let NumPy use its fastest kernels.
 import argparse
 import json
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -73,8 +82,10 @@ def main():
     ap.add_argument("--speed", type=float, default=90.0)
     ap.add_argument("--dt", type=float, default=1e-3)
     ap.add_argument("--skip-lsim", action="store_true")
-    ap.add_argument("--job", choices=["simulate", "comfort", "road", "all"], default="all")
+    ap.add_argument("--job", choices=["simulate", "comfort", "road", "nonlinear", "all"], default="all")
     a = ap.parse_args()
+    if a.job in ("nonlinear", "all"):
+        nonlinear_job()
     if a.job in ("road", "all"):
         road_job(a)
     if a.job in ("comfort", "all"):
@@ -269,6 +280,160 @@ def simulate(a):
             rms = np.sqrt(np.mean(y ** 2, axis=0))
         diff = np.max(np.abs(rms - ref) / ref) if np.all(np.isfinite(rms)) else float("nan")
         print(f"{name:50s} {sec:9.4f} {a.steps / sec / 1e6:9.2f} {sec / t_modal:24.1f} {diff:13.1e}")
+
+
+# The quarter car of crates/ridelab/tests/data/quarter-car.toml.
+QC = dict(ms=250.0, mu=35.0, ks=16000.0, cs=1000.0, kt=160000.0, g=9.80665)
+
+
+def nonlinear_cases():
+    """(name, model text replacements, road (x_m, z_m), speed km/h, element laws)."""
+    step_x = np.arange(4001) * 0.004  # 16 m at 4 mm: 0.25 ms at 57.6 km/h
+    step = (step_x, np.where(step_x >= 5.0, 0.1, 0.0))
+    hole_x = np.arange(10001) * 0.0025  # 25 m at 2.5 mm: 0.25 ms at 36 km/h
+    hole = (hole_x, np.where((hole_x >= 8.0) & (hole_x < 8.6), -0.08, 0.0))
+    lift = [('stiffness_n_m = "kt"', 'stiffness_n_m = "kt"\nlift_off = true')]
+    stops = lift + [('damping_n_s_m = "cs"', 'damping_n_s_m = { compression = 500.0, rebound = 1500.0 }\n'
+                     'stops = { compression_m = 0.02, rebound_m = 0.03, stiffness_n_m = 2e5, damping_n_s_m = 300.0 }')]
+    linear_damper = dict(compression=QC["cs"], rebound=QC["cs"], stops=None)
+    nl_damper = dict(compression=500.0, rebound=1500.0, stops=(0.02, 0.03, 2e5, 300.0))
+    return [
+        ("step 10 cm, lift-off, 57.6 km/h", lift, step, 57.6, linear_damper),
+        ("pothole 8 cm x 0.6 m, lift-off, stops, bilinear damper, 36 km/h", stops, hole, 36.0, nl_damper),
+    ]
+
+
+def solve_quarter_car(t_u, u_at, law):
+    """solve_ivp Radau of the quarter car on the road input u(t), linear between (t_u, u_at),
+    restarted at every switch of an element law; returns the dense solutions of the pieces, the
+    outputs' function and the restarts."""
+    from scipy.integrate import solve_ivp
+
+    ms, mu, ks, kt = QC["ms"], QC["mu"], QC["ks"], QC["kt"]
+    f_static = (ms + mu) * QC["g"]
+    d0 = f_static / kt  # static tyre compression
+
+    def u(t):
+        return np.interp(t, t_u, u_at)
+
+    def forces(t, y):
+        zs, vs, zu, vu = y
+        d, rate = zu - zs, vu - vs  # suspension compression and its rate
+        susp = ks * d + (law["compression"] if rate >= 0 else law["rebound"]) * rate
+        if law["stops"]:
+            cb, cr, k_stop, c_stop = law["stops"]
+            if d > cb:
+                susp += max(k_stop * (d - cb) + c_stop * rate, 0.0)
+            if -d > cr:
+                susp -= max(k_stop * (-d - cr) - c_stop * rate, 0.0)
+        tyre = max(kt * (d0 + u(t) - zu), 0.0) - f_static
+        return susp, tyre, d
+
+    def rhs(t, y):
+        susp, tyre, _ = forces(t, y)
+        return [y[1], susp / ms, y[3], (tyre - susp) / mu]
+
+    def switches(y, t):
+        zs, vs, zu, vu = y
+        d, rate = zu - zs, vu - vs
+        # The damper's switch, offset by 1e-12 m/s: at rest (the lead-in) the rate is exactly
+        # zero, and an event function that sits on zero fires at every restart.
+        g = [d0 + u(t) - zu, rate + 1e-12]
+        if law["stops"]:
+            cb, cr, k_stop, c_stop = law["stops"]
+            g += [d - cb, k_stop * (d - cb) + c_stop * rate, -d - cr, k_stop * (-d - cr) - c_stop * rate]
+        return g
+
+    events = []
+    for i in range(len(switches(np.zeros(4), 0.0))):
+        e = (lambda i: lambda t, y: switches(y, t)[i])(i)
+        e.terminal = True
+        events.append(e)
+    # Piece by piece between the road's points (the input is linear, the ODE smooth, within
+    # each) and between switches (each stops the integration, which restarts just past it).
+    y = np.array([u_at[0], 0.0, u_at[0], 0.0])
+    t_end = t_u[-1]
+    breaks = np.append(t_u, np.inf)
+    t0, pieces, restarts, i = 0.0, [], 0, 0
+    while t0 < t_end:
+        while breaks[i + 1] <= t0:
+            i += 1
+        t1 = min(breaks[i + 1], t_end)
+        sol = solve_ivp(rhs, (t0, t1), y, method="Radau", rtol=1e-10, atol=1e-13, events=events, dense_output=True)
+        pieces.append((t0, sol.t[-1], sol.sol))
+        if sol.status == 1:
+            restarts += 1
+            # On past the switch by a hair, so that its event does not fire again at the start.
+            t0 = sol.t[-1] + 1e-12
+            y = sol.sol(t0)
+        else:
+            t0, y = t1, sol.y[:, -1]
+    return pieces, forces, restarts
+
+
+def nonlinear_job():
+    # RIDELAB_EXE: a program to check instead of a fresh release build (its times then mean little).
+    exe = os.environ.get("RIDELAB_EXE")
+    if exe is None:
+        subprocess.run(["cargo", "build", "--release", "-q", "-p", "ridelab-cli"], cwd=ROOT, check=True)
+        exe = os.path.join(ROOT, "target", "release", "ridelab")
+    base = open(os.path.join(ROOT, "crates", "ridelab", "tests", "data", "quarter-car.toml")).read()
+    import tempfile
+
+    names = ["body_acceleration_m_s2", "tyre_force_n", "suspension_deflection_m"]
+    print("nonlinear quarter car: ridelab (FOH + trapezoidal corrector + event location) against solve_ivp Radau rtol 1e-10")
+    for name, repl, (x, z), speed, law in nonlinear_cases():
+        text = base
+        for a, b in repl:
+            assert a in text, a
+            text = text.replace(a, b, 1)
+        print(f"\n{name}")
+        print(f"{'dt ms':>6s} {'steps':>7s} {'ridelab s':>9s} {'solve_ivp s':>11s} {'ratio':>6s} {'restarts':>8s}   "
+              + "   ".join(f"{n + ' rms, peak':>36s}" for n in names))
+        with tempfile.TemporaryDirectory() as tmp:
+            model = os.path.join(tmp, "qc.toml")
+            open(model, "w").write(text)
+            road_file = os.path.join(tmp, "road.csv")
+            with open(road_file, "w") as f:
+                f.write("distance_m,elevation_m\n")
+                f.writelines(f"{xi:.6f},{float(zi)!r}\n" for xi, zi in zip(x, z))
+            for dt_ms in (1.0, 0.5, 0.25):
+                out = os.path.join(tmp, f"out{dt_ms}")
+                cmd = [exe, "ride", model, "--road", road_file, "--speed", str(speed), "--dt-ms", str(dt_ms), "--out", out, "--format", "json"]
+
+                def ours():
+                    shutil.rmtree(out, ignore_errors=True)
+                    r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+                    if r.returncode != 0:
+                        sys.exit(f"{' '.join(cmd)}: {r.stderr}")
+
+                sec_ours, _ = timed(ours, repeat=3)
+                table = np.genfromtxt(glob_one(out, "_time.csv"), delimiter=",", names=True)
+                t_grid = table["t_s"]
+                # ridelab's input: the road sampled at the steps, linear between them.
+                u_grid = np.interp(speed / 3.6 * t_grid, x, z)
+                sec_ivp, (pieces, forces, restarts) = timed(lambda: solve_quarter_car(t_grid, u_grid, law))
+                ref = np.full((len(t_grid), 3), np.nan)
+                for t0, t1, sol in pieces:
+                    for k in np.nonzero((t_grid >= t0) & (t_grid <= t1))[0]:
+                        susp, tyre, d = forces(t_grid[k], sol(t_grid[k]))
+                        ref[k] = [susp / QC["ms"], tyre, d]
+                cells = []
+                for j, n in enumerate(names):
+                    ours_y, theirs = table[n], ref[:, j]
+                    rms_o, rms_t = np.sqrt(np.mean(ours_y ** 2)), np.sqrt(np.mean(theirs ** 2))
+                    pk_o, pk_t = np.max(np.abs(ours_y)), np.max(np.abs(theirs))
+                    cells.append(f"{abs(rms_o / rms_t - 1):17.1e}, {abs(pk_o / pk_t - 1):17.1e}")
+                print(f"{dt_ms:6g} {len(t_grid):7d} {sec_ours:9.3f} {sec_ivp:11.2f} {sec_ivp / sec_ours:6.0f} {restarts:8d}   "
+                      + "   ".join(cells))
+    print("(ratio: solve_ivp's time over the whole ridelab process's, start-up and file writing included)")
+
+
+def glob_one(folder, suffix):
+    found = [os.path.join(folder, f) for f in os.listdir(folder) if f.endswith(suffix)]
+    if len(found) != 1:
+        sys.exit(f"expected one *{suffix} in {folder}, found {found}")
+    return found[0]
 
 
 if __name__ == "__main__":
