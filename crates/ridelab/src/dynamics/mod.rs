@@ -3,6 +3,7 @@
 
 pub(crate) mod discretise;
 pub mod freqresp;
+pub(crate) mod hold;
 pub mod modal;
 pub mod nonlinear;
 pub mod simulate;

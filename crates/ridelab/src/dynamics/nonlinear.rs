@@ -76,22 +76,27 @@
 //! linear step (`n² + 2nm` multiply-adds) plus the margins (`2qn`). An active step adds `2qn` for
 //! the force columns, two `q × q` products and one `q × q` LU per Newton iteration (two
 //! iterations), and `2qn` for the end projections. An event costs the interpolant (`ṡ` and `s̈`
-//! at both ends: `4n²`), about ten interpolant evaluations (`O(q)` each) and two matrix
-//! exponentials of dimension `n + 2(2m + q)` (Padé with scaling and squaring, ~`30·dim³`
-//! flops each: for the 12-DOF car with 4 tyres, 4 dampers and 8 stops, `dim = 72`, about 10⁷
-//! flops), one for the sub-step to the event and one for the remainder. The full-step matrices
-//! are computed once.
+//! at both ends: `4n²`), about ten interpolant evaluations (`O(q)` each) and two sets of
+//! sub-step matrices, one for the sub-step to the event and one for the remainder. These come
+//! from the modal form of the hold integrals (`dynamics/hold.rs`: `2n·modes·(n + 2(2m + q))`
+//! multiply-adds and one complex exponential per mode, no factorisation), accepted at
+//! construction when it reproduces the block exponential to 1e-10 at the full step and at a
+//! thousandth of it; a model without an accurate eigenvector basis takes two block
+//! exponentials of dimension `n + 2(2m + q)` per event instead (Padé with scaling and squaring,
+//! ~`30·dim³` flops each, about 10⁷ at `dim = 72`). The full-step matrices are computed once, by
+//! the block exponential.
 //!
 //! The solver is written for the element laws above; a smooth law (e.g. a tabulated damper with
 //! rounded knees) fits the same corrector, which is a Newton iteration and takes the law's
 //! derivatives.
 
 use super::discretise::Discretisation;
+use super::hold::{self, Hold, ModalHold};
 use super::simulate::InputSource;
 use super::statespace::StateSpace;
 use crate::error::Error;
 use crate::vehicle::{Assembly, Lower, Vehicle};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, Dyn, LU};
 
 /// Newton iterations of the corrector stop when the update is below this, relative to the
 /// largest term of the element laws.
@@ -512,6 +517,33 @@ struct End {
     v: DVector<f64>,
 }
 
+/// The corrector's buffers, kept over a run, and the factorised Jacobian of the full step for
+/// the regimes it was made for.
+struct Work {
+    e0: DVector<f64>,
+    v0: DVector<f64>,
+    e: DVector<f64>,
+    v: DVector<f64>,
+    law: DVector<f64>,
+    f: DVector<f64>,
+    full_lu: Option<(Vec<usize>, LU<f64, Dyn, Dyn>)>,
+}
+
+impl Work {
+    fn new(ne: usize) -> Self {
+        let z = || DVector::zeros(ne);
+        Work {
+            e0: z(),
+            v0: z(),
+            e: z(),
+            v: z(),
+            law: z(),
+            f: z(),
+            full_lu: None,
+        }
+    }
+}
+
 /// A prepared nonlinear simulation for one model, its elements and one step size.
 #[derive(Debug, Clone)]
 pub struct Solver {
@@ -532,6 +564,10 @@ pub struct Solver {
     elements: Vec<Element>,
     /// `(α, β, γ)` per element and regime.
     deviation: Vec<Vec<(f64, f64, f64)>>,
+    /// `[B₀ B₁ G]`: every input of the hold integrals.
+    inputs: DMatrix<f64>,
+    /// The sub-steps' matrices in modal form, when accepted.
+    modal: Option<ModalHold>,
     full: StepMatrices,
 }
 
@@ -603,6 +639,13 @@ impl Solver {
             .collect();
         let dv = &d * &ss.a;
         let dvu = &d * &ss.b0;
+        let mut inputs = DMatrix::zeros(ns, 2 * nu + ne);
+        inputs.columns_mut(0, nu).copy_from(&ss.b0);
+        inputs.columns_mut(nu, nu).copy_from(&ss.b1);
+        inputs.columns_mut(2 * nu, ne).copy_from(&g);
+        // Accepted when it reproduces the block exponential at the full step and at a short
+        // sub-step (the event sub-steps lie between).
+        let modal = ModalHold::new(&ss.a, &inputs, &[dt_s, 1e-3 * dt_s]);
         let mut solver = Solver {
             dt_s,
             a: ss.a.clone(),
@@ -615,6 +658,8 @@ impl Solver {
             dvu,
             elements,
             deviation,
+            inputs,
+            modal,
             full: StepMatrices {
                 phi: DMatrix::zeros(0, 0),
                 g0u: DMatrix::zeros(0, 0),
@@ -625,7 +670,8 @@ impl Solver {
                 q: DMatrix::zeros(0, 0),
             },
         };
-        let mut full = solver.matrices(dt_s);
+        // The full step from the block exponential, once.
+        let mut full = solver.step_matrices(hold::block_exponential(&ss.a, &solver.inputs, dt_s), dt_s);
         // The linear part from the linear core itself, so that an inactive run is its recursion.
         let lin = Discretisation::first_order_hold(ss, dt_s);
         full.phi = lin.phi;
@@ -657,27 +703,28 @@ impl Solver {
         self.deviation[j][r] == (0.0, 0.0, 0.0)
     }
 
-    /// The exact FOH matrices for a step of `len_s` (one block exponential of dimension
-    /// `n + 2(2m + q)`).
+    /// The exact FOH matrices for a step of `len_s`: from the modal form when it was accepted
+    /// (`dynamics/hold.rs`), else one block exponential of dimension `n + 2(2m + q)`.
     fn matrices(&self, len_s: f64) -> StepMatrices {
-        let (ns, nu, ne) = (self.a.nrows(), self.b0.ncols(), self.g.ncols());
-        let mc = 2 * nu + ne;
-        let dim = ns + 2 * mc;
-        let mut big = DMatrix::zeros(dim, dim);
-        big.view_mut((0, 0), (ns, ns)).copy_from(&(&self.a * len_s));
-        big.view_mut((0, ns), (ns, nu)).copy_from(&(&self.b0 * len_s));
-        big.view_mut((0, ns + nu), (ns, nu)).copy_from(&(&self.b1 * len_s));
-        big.view_mut((0, ns + 2 * nu), (ns, ne)).copy_from(&(&self.g * len_s));
-        for i in 0..mc {
-            big[(ns + i, ns + mc + i)] = 1.0;
-        }
-        let x = big.exp();
-        let phi = x.view((0, 0), (ns, ns)).into_owned();
-        let psi0 = x.view((0, ns), (ns, mc)).into_owned();
-        let psi1_over_l = x.view((0, ns + mc), (ns, mc)).into_owned();
-        let g1u = psi1_over_l.columns(0, nu) + psi0.columns(nu, nu) / len_s;
+        let hold = match &self.modal {
+            Some(modal) => modal.matrices(len_s),
+            None => hold::block_exponential(&self.a, &self.inputs, len_s),
+        };
+        self.step_matrices(hold, len_s)
+    }
+
+    /// Splits the hold integrals of `[B₀ B₁ G]` into the road input's and the forces' matrices.
+    fn step_matrices(&self, hold: Hold, len_s: f64) -> StepMatrices {
+        let (nu, ne) = (self.b0.ncols(), self.g.ncols());
+        let Hold {
+            phi,
+            psi0,
+            psi1_over_len,
+        } = hold;
+        // u̇ = (u_b − u_a)/L enters through B₁ as a constant over the step.
+        let g1u = psi1_over_len.columns(0, nu) + psi0.columns(nu, nu) / len_s;
         let g0u = psi0.columns(0, nu) - &g1u;
-        let g1f = psi1_over_l.columns(2 * nu, ne).into_owned();
+        let g1f = psi1_over_len.columns(2 * nu, ne).into_owned();
         let g0f = psi0.columns(2 * nu, ne) - &g1f;
         let p = &self.d * &g1f;
         let q = &self.dv * &g1f;
@@ -692,6 +739,12 @@ impl Solver {
         }
     }
 
+    /// True when sub-steps take their matrices from the modal form (`dynamics/hold.rs`), false
+    /// when from the block exponential (a model without an accurate eigenvector basis).
+    pub fn modal_substeps(&self) -> bool {
+        self.modal.is_some()
+    }
+
     /// `e = D s + E u`, `v = (DA) s + (DB₀) u + E u̇`.
     fn project(
         &self,
@@ -703,6 +756,11 @@ impl Solver {
     ) {
         e.gemv(1.0, &self.d, s, 0.0);
         e.gemv(1.0, &self.e, u, 1.0);
+        self.deflection_rate(s, u, udot, v);
+    }
+
+    /// `v = (DA) s + (DB₀) u + E u̇`, the `v` of [`Self::project`].
+    fn deflection_rate(&self, s: &DVector<f64>, u: &DVector<f64>, udot: &DVector<f64>, v: &mut DVector<f64>) {
         v.gemv(1.0, &self.dv, s, 0.0);
         v.gemv(1.0, &self.dvu, u, 1.0);
         v.gemv(1.0, &self.e, udot, 1.0);
@@ -733,6 +791,19 @@ impl Solver {
         r
     }
 
+    /// The corrector's Jacobian `I − diag(β)P − diag(γ)Q` of the frozen regimes, factorised.
+    fn jacobian(&self, m: &StepMatrices, regimes: &[usize]) -> LU<f64, Dyn, Dyn> {
+        let ne = regimes.len();
+        let mut jac = DMatrix::identity(ne, ne);
+        for (j, &r) in regimes.iter().enumerate() {
+            let (_, be, ga) = self.deviation[j][r];
+            for l in 0..ne {
+                jac[(j, l)] -= be * m.p[(j, l)] + ga * m.q[(j, l)];
+            }
+        }
+        jac.lu()
+    }
+
     /// One (sub-)step with frozen regimes: predictor, then the Newton corrector on `Δf_b`.
     #[allow(clippy::too_many_arguments)]
     fn substep(
@@ -744,6 +815,7 @@ impl Solver {
         udot: &DVector<f64>,
         f_a: &DVector<f64>,
         regimes: &[usize],
+        work: &mut Work,
         out: &mut End,
     ) -> Result<bool, Error> {
         out.s.gemv(1.0, &m.phi, s_a, 0.0);
@@ -751,40 +823,48 @@ impl Solver {
         out.s.gemv(1.0, &m.g1u, u_b, 1.0);
         if self.all_linear(regimes) {
             out.f.fill(0.0);
-            let (mut e, mut v) = (std::mem::take(&mut out.e), std::mem::take(&mut out.v));
-            self.project(&out.s, u_b, udot, &mut e, &mut v);
-            (out.e, out.v) = (e, v);
+            self.project(&out.s, u_b, udot, &mut out.e, &mut out.v);
             return Ok(false);
         }
-        let ne = regimes.len();
         out.s.gemv(1.0, &m.g0f, f_a, 1.0);
-        let (mut e0, mut v0) = (DVector::zeros(ne), DVector::zeros(ne));
-        self.project(&out.s, u_b, udot, &mut e0, &mut v0);
-        let mut f = f_a.clone();
-        let mut jac = DMatrix::identity(ne, ne);
-        for (j, &r) in regimes.iter().enumerate() {
-            let (_, be, ga) = self.deviation[j][r];
-            for l in 0..ne {
-                jac[(j, l)] -= be * m.p[(j, l)] + ga * m.q[(j, l)];
+        self.project(&out.s, u_b, udot, &mut work.e0, &mut work.v0);
+        // The full step's Jacobian depends on the regimes only: kept while they stay.
+        let fresh;
+        let lu = if std::ptr::eq(m, &self.full) {
+            if work.full_lu.as_ref().is_none_or(|(r, _)| r != regimes) {
+                work.full_lu = Some((regimes.to_vec(), self.jacobian(m, regimes)));
             }
-        }
-        let lu = jac.lu();
-        let mut law = DVector::zeros(ne);
+            &work.full_lu.as_ref().expect("just set").1
+        } else {
+            fresh = self.jacobian(m, regimes);
+            &fresh
+        };
+        let f = &mut work.f;
+        f.copy_from(f_a);
         let mut converged = false;
         for _ in 0..MAX_CORRECTOR_ITERATIONS {
-            let e = &e0 + &m.p * &f;
-            let v = &v0 + &m.q * &f;
-            self.law(regimes, &e, &v, &mut law);
+            work.e.copy_from(&work.e0);
+            work.e.gemv(1.0, &m.p, f, 1.0);
+            work.v.copy_from(&work.v0);
+            work.v.gemv(1.0, &m.q, f, 1.0);
+            self.law(regimes, &work.e, &work.v, &mut work.law);
             let mut scale = f.amax();
             for (j, &r) in regimes.iter().enumerate() {
                 let (al, be, ga) = self.deviation[j][r];
-                scale = scale.max(al.abs()).max((be * e[j]).abs()).max((ga * v[j]).abs());
+                scale = scale
+                    .max(al.abs())
+                    .max((be * work.e[j]).abs())
+                    .max((ga * work.v[j]).abs());
             }
-            let residual = &law - &f;
-            let step = lu
-                .solve(&residual)
-                .ok_or_else(|| Error::Numerical("the nonlinear corrector's Jacobian is singular".into()))?;
-            f += &step;
+            // The Newton update, in place of the residual `law − f`.
+            let step = &mut work.law;
+            *step -= &*f;
+            if !lu.solve_mut(step) {
+                return Err(Error::Numerical(
+                    "the nonlinear corrector's Jacobian is singular".into(),
+                ));
+            }
+            *f += &*step;
             if step.amax() <= CORRECTOR_TOLERANCE * scale {
                 converged = true;
                 break;
@@ -795,11 +875,9 @@ impl Solver {
                 "the nonlinear corrector did not converge to {CORRECTOR_TOLERANCE:e} in {MAX_CORRECTOR_ITERATIONS} iterations"
             )));
         }
-        out.s.gemv(1.0, &m.g1f, &f, 1.0);
-        let (mut e, mut v) = (std::mem::take(&mut out.e), std::mem::take(&mut out.v));
-        self.project(&out.s, u_b, udot, &mut e, &mut v);
-        (out.e, out.v) = (e, v);
-        out.f = f;
+        out.s.gemv(1.0, &m.g1f, f, 1.0);
+        self.project(&out.s, u_b, udot, &mut out.e, &mut out.v);
+        out.f.copy_from(f);
         Ok(true)
     }
 
@@ -870,13 +948,18 @@ impl Solver {
             e: DVector::zeros(ne),
             v: DVector::zeros(ne),
         };
+        let mut work = Work::new(ne);
         for k in 0..n.saturating_sub(1) {
             if k > 0 {
                 input.fill(k + 1, &mut buf);
                 u_b.copy_from_slice(&buf);
-                udot = (&u_b - &u_a) / h;
+                udot.copy_from(&u_b);
+                udot -= &u_a;
+                udot /= h;
                 // The input's slope changes at a grid point: a rate-dependent regime may jump here.
-                self.project(&s, &u_a, &udot, &mut e, &mut v);
+                // The deflection is the one the last step ended on; its rate takes the new slope.
+                e.copy_from(&end.e);
+                self.deflection_rate(&s, &u_a, &udot, &mut v);
                 for (j, el) in self.elements.iter().enumerate() {
                     let d = el.static_deflection_m + e[j];
                     if el.law.margin(regimes[j], d, v[j]) < 0.0 {
@@ -896,7 +979,18 @@ impl Solver {
                 }
                 self.law(&regimes, &e, &v, &mut f);
             }
-            self.step(k, &s, &u_a, &u_b, &udot, &f, &mut regimes, &mut end, &mut stats)?;
+            self.step(
+                k,
+                &s,
+                &u_a,
+                &u_b,
+                &udot,
+                &f,
+                &mut regimes,
+                &mut work,
+                &mut end,
+                &mut stats,
+            )?;
             s.copy_from(&end.s);
             f.copy_from(&end.f);
             sink.record(k + 1, s.as_slice(), f.as_slice());
@@ -916,11 +1010,12 @@ impl Solver {
         udot: &DVector<f64>,
         f_a: &DVector<f64>,
         regimes: &mut [usize],
+        work: &mut Work,
         end: &mut End,
         stats: &mut RunStats,
     ) -> Result<(), Error> {
         let h = self.dt_s;
-        let mut active = self.substep(&self.full, s_a, u_a, u_b, udot, f_a, regimes, end)?;
+        let mut active = self.substep(&self.full, s_a, u_a, u_b, udot, f_a, regimes, work, end)?;
         let mut flagged = self.flagged(regimes, end);
         if flagged.is_empty() {
             stats.active_steps += usize::from(active);
@@ -952,7 +1047,7 @@ impl Solver {
             let u_tau = u_a + (u_b - u_a) * ((t + tau) / h);
             if tau > 0.0 {
                 let m = self.matrices(tau);
-                active |= self.substep(&m, &s, &u, &u_tau, udot, &f, regimes, &mut at)?;
+                active |= self.substep(&m, &s, &u, &u_tau, udot, &f, regimes, work, &mut at)?;
                 stats.sub_steps += 1;
             } else {
                 let (mut e, mut v) = (std::mem::take(&mut at.e), std::mem::take(&mut at.v));
@@ -991,7 +1086,7 @@ impl Solver {
                 break;
             }
             let m = mats.insert(self.matrices(h - t));
-            active |= self.substep(m, &s, &u, u_b, udot, &f, regimes, end)?;
+            active |= self.substep(m, &s, &u, u_b, udot, &f, regimes, work, end)?;
             stats.sub_steps += 1;
             flagged = self.flagged(regimes, end);
             if flagged.is_empty() {
@@ -1860,6 +1955,45 @@ mod tests {
             let total = kt * d0 + kt * e + ct * v + f[0];
             assert!(total >= -1e-6 * kt * d0, "step {k}: tyre force {total} N");
         }
+    }
+
+    #[test]
+    fn modal_sub_steps_give_the_block_exponential_s_run() {
+        // The quarter car over a 10 cm step down and back up: lift-off, landing, stop contacts
+        // and damper switches, every event sub-step from the modal form, against the same run
+        // with every sub-step from the block exponential (the slow path).
+        let (ss, elements) = quarter_car();
+        let modal = Solver::new(&ss, elements, 1e-3).unwrap();
+        assert!(modal.modal_substeps());
+        let mut block = modal.clone();
+        block.modal = None;
+        // Then 4 cm waves of 37 ms: the wheel hops from crest to crest.
+        let road = |k: usize| match k {
+            100..400 => -0.1,
+            500..900 => 0.04 * (2.0 * std::f64::consts::PI * k as f64 / 37.0).sin(),
+            _ => 0.0,
+        };
+        let (fast, fast_stats) = run(&modal, &[0.0; 4], 1000, road);
+        let (slow, slow_stats) = run(&block, &[0.0; 4], 1000, road);
+        assert!(fast_stats.sub_steps > 30, "{} sub-steps", fast_stats.sub_steps);
+        assert_eq!(fast_stats.events.len(), slow_stats.events.len());
+        for (a, b) in fast_stats.events.iter().zip(&slow_stats.events) {
+            assert_eq!((a.element, a.from, a.to), (b.element, b.from, b.to));
+            assert!((a.time_s - b.time_s).abs() < 1e-11, "{a:?} {b:?}");
+        }
+        let scale = slow.states.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+        let worst = fast
+            .states
+            .iter()
+            .flatten()
+            .zip(slow.states.iter().flatten())
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        eprintln!(
+            "modal against block-exponential sub-steps ({} events, {} sub-steps): largest state difference {worst:e} of {scale:e}",
+            fast_stats.events.len(),
+            fast_stats.sub_steps
+        );
+        assert!(worst <= 1e-9 * scale, "{worst:e} of {scale:e}");
     }
 
     #[test]

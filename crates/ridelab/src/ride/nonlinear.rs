@@ -17,7 +17,7 @@ use crate::dynamics::{FnInput, OutputSink, StateSpace};
 use crate::error::Error;
 use crate::vehicle::model::Quantity;
 use crate::vehicle::{Assembly, Target, Vehicle};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, DVectorView};
 
 /// What a nonlinear ride found beyond its outputs.
 pub(super) struct Outcome {
@@ -107,6 +107,8 @@ where
         u: vec![0.0; nu],
         u_prev: vec![0.0; nu],
         u_next: vec![0.0; nu],
+        udot: vec![0.0; nu],
+        last: None,
         y: DVector::zeros(ny),
         force_range_n: vec![(f64::NEG_INFINITY, f64::INFINITY); rates.len()],
         stop_sides: origins
@@ -155,6 +157,9 @@ struct Outputs<'a, F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> {
     u: Vec<f64>,
     u_prev: Vec<f64>,
     u_next: Vec<f64>,
+    udot: Vec<f64>,
+    /// The step of the last call to `record`.
+    last: Option<usize>,
     y: DVector<f64>,
     rates: Vec<Option<Rate>>,
     force_range_n: Vec<(f64, f64)>,
@@ -164,30 +169,47 @@ struct Outputs<'a, F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> {
     sink: &'a mut S,
 }
 
+impl<F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> Outputs<'_, F, S> {
+    /// The road under the wheels at samples `k − 1`, `k` and `k + 1` (clamped to the ride) in
+    /// `u_prev`, `u`, `u_next`, and the central-difference `u̇` in `udot`: shifted by one sample
+    /// when `k` follows the last call's, as the solver records in order.
+    fn road_around(&mut self, k: usize) {
+        let next = (k + 1).min(self.n_steps - 1);
+        if k > 0 && self.last == Some(k - 1) {
+            std::mem::swap(&mut self.u_prev, &mut self.u);
+            std::mem::swap(&mut self.u, &mut self.u_next);
+        } else {
+            (self.input_at)(k.saturating_sub(1), &mut self.u_prev);
+            (self.input_at)(k, &mut self.u);
+        }
+        (self.input_at)(next, &mut self.u_next);
+        self.last = Some(k);
+        for ((d, a), b) in self.udot.iter_mut().zip(&self.u_next).zip(&self.u_prev) {
+            *d = (a - b) / (2.0 * self.dt_s);
+        }
+    }
+}
+
 impl<F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> NonlinearSink for Outputs<'_, F, S> {
     fn record(&mut self, k: usize, state: &[f64], deviation_n: &[f64]) {
-        (self.input_at)(k, &mut self.u);
-        (self.input_at)(k.saturating_sub(1), &mut self.u_prev);
-        (self.input_at)((k + 1).min(self.n_steps - 1), &mut self.u_next);
-        let u = DVector::from_column_slice(&self.u);
-        let udot = DVector::from_iterator(
-            self.u.len(),
-            self.u_next
-                .iter()
-                .zip(&self.u_prev)
-                .map(|(a, b)| (a - b) / (2.0 * self.dt_s)),
-        );
-        self.y.gemv(1.0, &self.ss.c, &DVector::from_column_slice(state), 0.0);
+        self.road_around(k);
+        let state = DVectorView::from_slice(state, state.len());
+        let u = DVectorView::from_slice(&self.u, self.u.len());
+        let udot = DVectorView::from_slice(&self.udot, self.udot.len());
+        self.y.gemv(1.0, &self.ss.c, &state, 0.0);
         self.y.gemv(1.0, &self.ss.d0, &u, 1.0);
         self.y.gemv(1.0, &self.ss.d1, &udot, 1.0);
-        self.y.gemv(1.0, &self.h, &DVector::from_column_slice(deviation_n), 1.0);
+        self.y.gemv(
+            1.0,
+            &self.h,
+            &DVectorView::from_slice(deviation_n, deviation_n.len()),
+            1.0,
+        );
         self.sink.record(k, self.y.as_slice());
         for (j, (rate, range)) in self.rates.iter().zip(&mut self.force_range_n).enumerate() {
             let f = match rate {
                 Some(r) => {
-                    let v = r.per_state.dot(&DVector::from_column_slice(state))
-                        + r.per_input.dot(&u)
-                        + r.per_input_rate.dot(&udot);
+                    let v = r.per_state.dot(&state) + r.per_input.dot(&u) + r.per_input_rate.dot(&udot);
                     r.held_n_s_m * v + deviation_n[j]
                 }
                 None => deviation_n[j],
