@@ -118,12 +118,12 @@ pub struct ElementSpec {
     pub damping_n_s_m: Option<Damping>,
     /// Progressive spring: `[[deflection_m, force_n], …]`, the deflection measured from static
     /// equilibrium (positive in compression), the force the total force (static load included);
-    /// replaces `stiffness_n_m`.
-    pub stiffness_table: Option<Vec<[f64; 2]>>,
+    /// replaces `stiffness_n_m`. Each entry a number or a parameter name.
+    pub stiffness_table: Option<Vec<[Value; 2]>>,
     /// Tabulated damper: `[[velocity_m_s, force_n], …]`, the deflection rate (positive in
     /// compression) and the damper's force, both strictly increasing and through zero (blow-off
-    /// knees as breakpoints); replaces `damping_n_s_m`.
-    pub damping_table: Option<Vec<[f64; 2]>>,
+    /// knees as breakpoints); replaces `damping_n_s_m`. Each entry a number or a parameter name.
+    pub damping_table: Option<Vec<[Value; 2]>>,
     /// Bump and rebound stops, clearances from static equilibrium.
     pub stops: Option<StopsSpec>,
     /// A tyre (lower = "road") that can leave the road: it pushes and never pulls.

@@ -225,7 +225,20 @@ impl<'a> Resolver<'a> {
     }
 
     fn value(&self, item: &str, field: &str, v: &Value, sign: Sign) -> Result<f64, ModelError> {
-        let x = match v {
+        let x = self.number(item, field, v)?;
+        if !x.is_finite() {
+            return Err(self.err(item, format!("{field} = {x} is not finite")));
+        }
+        match sign {
+            Sign::Positive if x <= 0.0 => Err(self.err(item, format!("{field} = {x} must be > 0"))),
+            Sign::NonNegative if x < 0.0 => Err(self.err(item, format!("{field} = {x} must not be negative"))),
+            _ => Ok(x),
+        }
+    }
+
+    /// The number a value stands for (a literal, or the parameter it names), unchecked.
+    fn number(&self, item: &str, field: &str, v: &Value) -> Result<f64, ModelError> {
+        Ok(match v {
             Value::Number(x) => *x,
             Value::Parameter(p) => {
                 // "-name" is the negated parameter (positions behind the CG).
@@ -240,15 +253,15 @@ impl<'a> Resolver<'a> {
                     )
                 })?
             }
-        };
-        if !x.is_finite() {
-            return Err(self.err(item, format!("{field} = {x} is not finite")));
-        }
-        match sign {
-            Sign::Positive if x <= 0.0 => Err(self.err(item, format!("{field} = {x} must be > 0"))),
-            Sign::NonNegative if x < 0.0 => Err(self.err(item, format!("{field} = {x} must not be negative"))),
-            _ => Ok(x),
-        }
+        })
+    }
+
+    /// A table's points with their parameters resolved (the table's own checks follow).
+    fn table_numbers(&self, item: &str, field: &str, table: &[[Value; 2]]) -> Result<Vec<[f64; 2]>, ModelError> {
+        table
+            .iter()
+            .map(|[x, f]| Ok([self.number(item, field, x)?, self.number(item, field, f)?]))
+            .collect()
     }
 
     fn opt(&self, item: &str, field: &str, v: &Option<Value>, sign: Sign, default: f64) -> Result<f64, ModelError> {
@@ -490,7 +503,7 @@ impl<'a> Resolver<'a> {
                              point is the linear stiffness)",
                         ));
                     }
-                    let points = self.stiffness_table(&item, table)?;
+                    let points = self.stiffness_table(&item, &self.table_numbers(&item, "stiffness_table", table)?)?;
                     (table_slope_at_static(&points), Some(points))
                 }
             };
@@ -515,7 +528,7 @@ impl<'a> Resolver<'a> {
             let damping_table = e
                 .damping_table
                 .as_ref()
-                .map(|t| self.damping_table(&item, t))
+                .map(|t| self.damping_table(&item, &self.table_numbers(&item, "damping_table", t)?))
                 .transpose()?;
             let c = damping_table.as_deref().map_or(c, table_slope_at_static);
             if k == 0.0 && c == 0.0 {

@@ -288,6 +288,49 @@ fn a_nonlinear_model_is_valid_and_linearised_about_static_equilibrium() {
 }
 
 #[test]
+fn table_entries_may_be_parameters_checked_at_every_value() {
+    // The spring table's end force and the damper table's rebound knee as parameters: resolved
+    // at each value like any other (a sweep or optimisation varies them), the table's rules
+    // applied to the resolved numbers, an unknown name refused.
+    let text = edited(
+        "stiffness_n_m = \"ks\"\ndamping_n_s_m = \"cs\"",
+        "stiffness_table = [[-0.1, 851.66], [0.0, 2451.66], [0.1, \"end_force\"]]\n\
+         damping_table = [[\"knee_m_s\", -300.0], [0.0, 0.0], [0.5, 400.0]]",
+    )
+    .replacen(
+        "[parameters]\n",
+        "[parameters]\nend_force = 5451.66\nknee_m_s = -0.2\n",
+        1,
+    );
+    let doc = ModelDoc::parse(&text, Origin::Text).unwrap();
+    let at = |edits: &[(&str, f64)]| {
+        let edits: Vec<(String, f64)> = edits.iter().map(|(n, x)| (n.to_string(), *x)).collect();
+        doc.resolve_with(&SetChoice::Base, &edits)
+    };
+    let base = at(&[]).unwrap();
+    let n = &base.elements[0].nonlinear;
+    assert_eq!(n.stiffness_table.as_ref().unwrap()[2], (0.1, 5451.66));
+    assert_eq!(n.damping_table.as_ref().unwrap()[0], (-0.2, -300.0));
+    let stiffer = at(&[("end_force", 7451.66)]).unwrap();
+    assert_eq!(
+        stiffer.elements[0].nonlinear.stiffness_table.as_ref().unwrap()[2],
+        (0.1, 7451.66)
+    );
+    // Below the static force: no longer increasing, refused with the table's message.
+    let e = at(&[("end_force", 2000.0)]).unwrap_err().to_string();
+    assert!(
+        e.contains("element 'suspension'") && e.contains("increase strictly"),
+        "{e}"
+    );
+    let e = at(&[("knee_m_s", 0.2)]).unwrap_err().to_string();
+    assert!(e.contains("damping_table points [0.2, -300] and [0, 0]"), "{e}");
+    assert_error(
+        &with_table("[[-0.1, 851.66], [0.0, 2451.66], [0.1, \"nowhere\"]]"),
+        &["element 'suspension'", "stiffness_table refers to parameter 'nowhere'"],
+    );
+}
+
+#[test]
 fn spring_tables_must_be_monotonic_finite_and_pass_through_the_static_point() {
     assert_error(
         &with_table("[[0.0, 2451.66]]"),
