@@ -366,7 +366,9 @@ def response(
         One row per speed × output: ``speed_kmh``, ``set`` (None for the base parameters),
         ``name``, ``unit``, ``rms`` (in ``unit``), ``aw_m_s2`` (ISO 2631-1 weighted r.m.s. of
         a seat output, NaN for others). ``attrs`` holds the road: ``road``, ``gd_n0_m3``,
-        ``waviness``, ``band_cycles_per_m``, ``track_width_m``.
+        ``waviness``, ``band_cycles_per_m``, ``track_width_m``; and ``linearised``, how the
+        linear model holds each nonlinear element of the vehicle (``speed_kmh``, ``element``,
+        ``held``; empty for a linear model).
     """
     v = _vehicle(vehicle)
     d = _ridelab.response(v._h, str(road_class), _list(speed_kmh, float), set)
@@ -378,4 +380,8 @@ def response(
     ]
     df = _frame(rows)
     df.attrs.update({k: x for k, x in d.items() if k != "runs"})
+    # The spectral method is linear: how it held each nonlinear element, per speed.
+    df.attrs["linearised"] = [
+        {"speed_kmh": run["speed_kmh"], **held} for run in d["runs"] for held in run["linearised"]
+    ]
     return df

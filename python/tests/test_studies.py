@@ -180,7 +180,16 @@ def test_response_equals_the_cli(cli):
         worst = max(worst, _close(row["rms"], o["rms"], "rms"), _close(row["aw_m_s2"], o["aw_m_s2"], "aw_m_s2"))
     for k in ("road", "gd_n0_m3", "waviness", "band_cycles_per_m", "track_width_m"):
         assert df.attrs[k] == doc[k]
+    assert df.attrs["linearised"] == []
     print(f"response: largest relative difference from the CLI: {worst:.3e}")
+
+
+def test_response_of_a_nonlinear_model_says_how_it_held_each_element(cli):
+    doc = json.loads(cli("response", "full-car-8dof-kumar", "--road", "class:C", "--speed", "40,80", "--format", "json"))
+    df = ridelab.response("full-car-8dof-kumar", "C", speed_kmh=[40, 80])
+    want = [{"speed_kmh": r["speed_kmh"], **h} for r in doc["runs"] for h in r["linearised"]]
+    assert len(want) == 16 and df.attrs["linearised"] == want
+    assert want[1]["held"] == "tyre always on the road (no lift-off)"
 
 
 @pytest.mark.parametrize(

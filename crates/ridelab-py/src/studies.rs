@@ -360,6 +360,9 @@ pub(crate) fn response<'py>(
             let (v, s) = (&r.vehicle, &r.response);
             json!({
                 "speed_kmh": r.speed_kmh, "set": v.set,
+                "linearised": v.linearisation().into_iter()
+                    .map(|(element, held)| json!({"element": element, "held": held}))
+                    .collect::<Vec<_>>(),
                 "outputs": v.outputs.iter().enumerate().map(|(i, o)| json!({
                     "name": o.name, "unit": o.unit(v), "rms": s.rms[i], "aw_m_s2": s.aw_m_s2[i],
                 })).collect::<Vec<_>>(),
