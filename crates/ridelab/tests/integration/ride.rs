@@ -315,6 +315,31 @@ fn the_kumar_car_run_linear_is_the_source_s_linear_model_bit_for_bit() {
 }
 
 #[test]
+fn the_sapienza_car_with_stops_run_linear_is_the_built_in_model_bit_for_bit() {
+    // docs/examples/full-car-8dof-sapienza-stops.toml adds lift-off tyres and stops to the
+    // built-in car and changes no linear value: run linear over hump course A it is the built-in
+    // model exactly, at each speed's parameter set.
+    let text = include_str!("../../../../docs/examples/full-car-8dof-sapienza-stops.toml");
+    let stops = ridelab::vehicle::ModelDoc::parse(text, ridelab::error::Origin::Text).unwrap();
+    let built_in = ridelab::vehicle::load("full-car-8dof-sapienza").unwrap();
+    let course = include_str!("../../../../courses/sapienza-a.toml");
+    let road = ridelab::road::course::render(
+        &ridelab::road::course::parse_course(course, "sapienza-a.toml").unwrap(),
+        "sapienza-a.toml",
+    )
+    .unwrap();
+    for speed in [20.0, 60.0, 70.0] {
+        let at = ridelab::vehicle::SetChoice::Auto { speed_kmh: speed };
+        let (a, b) = (built_in.resolve(&at).unwrap(), stops.resolve(&at).unwrap());
+        assert!(b.is_nonlinear() && !a.is_nonlinear());
+        let a = run(&Request::new(&a, &road, speed).record(Record::Series)).unwrap();
+        let b = run(&Request::new(&b, &road, speed).record(Record::Series).linear(true)).unwrap();
+        assert_eq!(a.set, b.set);
+        assert_eq!(a.series.unwrap().outputs, b.series.unwrap().outputs, "{speed} km/h");
+    }
+}
+
+#[test]
 fn every_wheel_gets_tyre_results_whether_or_not_the_model_declares_its_tyre_force() {
     // The quarter car without its tyre-force output, linear and with lift-off, over the step:
     // the same tyre results as with the output, and the output list is the model's.
