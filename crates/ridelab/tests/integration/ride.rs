@@ -340,6 +340,23 @@ fn the_sapienza_car_with_stops_run_linear_is_the_built_in_model_bit_for_bit() {
 }
 
 #[test]
+fn the_12dof_car_with_stops_run_linear_is_the_built_in_model_bit_for_bit() {
+    // docs/examples/planar-12dof-iso5982-stops.toml, the same for the 12-DOF car in a pothole;
+    // run nonlinear, its wheels leave the road there at 40 km/h.
+    let text = include_str!("../../../../docs/examples/planar-12dof-iso5982-stops.toml");
+    let (stops, built_in) = (common::from_text(text).0, common::built_in("planar-12dof-iso5982"));
+    assert!(stops.is_nonlinear() && !built_in.is_nonlinear());
+    let pothole = ridelab::road::events::Event::parse("pothole:0.08,0.6").unwrap();
+    let profile = ridelab::ride::event_profile(&pothole, &stops, &ridelab::ride::RideSettings::at_speed(40.0)).unwrap();
+    let a = run(&Request::new(&built_in, &profile, 40.0).record(Record::Series)).unwrap();
+    let b = run(&Request::new(&stops, &profile, 40.0).record(Record::Series).linear(true)).unwrap();
+    assert_eq!(a.series.unwrap().outputs, b.series.unwrap().outputs);
+    let c = run(&Request::new(&stops, &profile, 40.0)).unwrap();
+    let lift_offs: usize = c.tyres.iter().map(|t| t.contact.as_ref().unwrap().lift_offs).sum();
+    assert!(c.nonlinear && lift_offs > 0, "{lift_offs} lift-offs");
+}
+
+#[test]
 fn every_wheel_gets_tyre_results_whether_or_not_the_model_declares_its_tyre_force() {
     // The quarter car without its tyre-force output, linear and with lift-off, over the step:
     // the same tyre results as with the output, and the output list is the model's.
