@@ -45,6 +45,28 @@ pub fn print_json(value: &serde_json::Value) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// How the linear model holds each nonlinear element of `v` ([`ridelab::vehicle::Vehicle::linearisation`]),
+/// as the JSON `linearised` array.
+pub fn linearised_json(v: &ridelab::vehicle::Vehicle) -> serde_json::Value {
+    v.linearisation()
+        .into_iter()
+        .map(|(element, held)| serde_json::json!({"element": element, "held": held}))
+        .collect()
+}
+
+/// Prints `note: {what}; …held at their static tangents:` and one line per nonlinear element of
+/// `v`, when it has any.
+pub fn print_linearisation(v: &ridelab::vehicle::Vehicle, what: &str) -> anyhow::Result<()> {
+    let held = v.linearisation();
+    if !held.is_empty() {
+        outln!("note: {what}; the model's nonlinear elements are held at their static tangents:")?;
+        for (element, how) in held {
+            outln!("  {element}: {how}")?;
+        }
+    }
+    Ok(())
+}
+
 /// The folder of a folder output (`ride --out`, `batch --out`): `-` and an empty path are
 /// refused (a folder of files cannot go to standard output, and an empty name would write into
 /// the current folder).

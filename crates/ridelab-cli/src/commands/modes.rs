@@ -91,14 +91,9 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
                 .zip(&asm.static_element_force_n)
                 .map(|(e, f)| (e.name.clone(), json!(f)))
                 .collect();
-            let linearised: Vec<_> = v
-                .linearisation()
-                .into_iter()
-                .map(|(element, held)| json!({"element": element, "held": held}))
-                .collect();
             super::print_json(&json!({
                 "model": v.name, "set": v.set, "modes": modes, "eigenvalues": eig, "static_tyre_forces": tyres,
-                "linearised": linearised,
+                "linearised": super::linearised_json(&v),
                 "static_equilibrium": {
                     "note": "from the unloaded geometry under gravity: DOF displacements in m or rad, element forces in N (compression positive)",
                     "dof_displacement": dofs, "element_force_n": elements,
@@ -120,15 +115,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
                 .map(|(w, f)| format!("{} {:.0} N", w.name, f))
                 .collect();
             outln!("static tyre forces: {}", loads.join(", "))?;
-            let held = v.linearisation();
-            if !held.is_empty() {
-                outln!(
-                    "note: the modes are the linear model's; its nonlinear elements are held at their static tangents:"
-                )?;
-                for (element, how) in held {
-                    outln!("  {element}: {how}")?;
-                }
-            }
+            super::print_linearisation(&v, "the modes are the linear model's")?;
             Ok(())
         }
     }

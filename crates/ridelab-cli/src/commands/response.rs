@@ -52,9 +52,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             "band_cycles_per_m": [spec.band.0, spec.band.1], "track_width_m": spec.track_width_m,
             "runs": runs.iter().map(|(speed, v, r)| json!({
                 "speed_kmh": speed, "set": v.set,
-                "linearised": v.linearisation().into_iter()
-                    .map(|(element, held)| json!({"element": element, "held": held}))
-                    .collect::<Vec<_>>(),
+                "linearised": super::linearised_json(v),
                 "outputs": v.outputs.iter().enumerate().map(|(i, o)| json!({
                     "name": o.name, "unit": o.unit(v), "rms": r.rms[i], "aw_m_s2": r.aw_m_s2[i],
                 })).collect::<Vec<_>>(),
@@ -82,15 +80,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
                     })
                     .collect();
                 out!("{}", render(&["output", "unit", "rms", "aw_m_s2"], &rows))?;
-                let held = v.linearisation();
-                if !held.is_empty() {
-                    outln!(
-                        "note: the spectral method is linear; the model's nonlinear elements are held at their static tangents:"
-                    )?;
-                    for (element, how) in held {
-                        outln!("  {element}: {how}")?;
-                    }
-                }
+                super::print_linearisation(v, "the spectral method is linear")?;
                 outln!()?;
             }
             Ok(())

@@ -112,22 +112,7 @@ impl ModalHold {
     pub fn new(a: &DMatrix<f64>, b: &DMatrix<f64>, check_lens_s: &[f64]) -> Option<Self> {
         let (lambda, v) = super::modal::eigen(a)?;
         let vinv = v.clone().try_inverse()?;
-        let scale = lambda
-            .iter()
-            .map(|l| l.norm())
-            .fold(0.0, f64::max)
-            .max(f64::MIN_POSITIVE);
-        let kept: Vec<(usize, f64)> = lambda
-            .iter()
-            .enumerate()
-            .filter_map(|(j, l)| {
-                if l.im > 1e-12 * scale {
-                    Some((j, 2.0))
-                } else {
-                    (l.im.abs() <= 1e-12 * scale).then_some((j, 1.0))
-                }
-            })
-            .collect();
+        let kept = super::modal::kept_modes(&lambda);
         let (n, m, nk) = (a.nrows(), b.ncols(), kept.len());
         let w = &vinv * b.map(|x| Complex64::new(x, 0.0));
         let hold = ModalHold {

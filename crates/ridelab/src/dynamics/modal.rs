@@ -37,6 +37,28 @@ pub(crate) fn eigen(a: &DMatrix<f64>) -> Option<(Vec<Complex64>, DMatrix<Complex
     Some((lambda, v))
 }
 
+/// The modes a real system's response is the real part of: one of each complex-conjugate pair
+/// (`Im λ > 0`, folded ×2) and every real mode (×1), as `(index, fold)`, with
+/// `Σ_all x = Σ_kept fold · Re x` for any term `x` that is conjugate between the two of a pair.
+pub(crate) fn kept_modes(lambda: &[Complex64]) -> Vec<(usize, f64)> {
+    let scale = lambda
+        .iter()
+        .map(|l| l.norm())
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
+    lambda
+        .iter()
+        .enumerate()
+        .filter_map(|(j, l)| {
+            if l.im > 1e-12 * scale {
+                Some((j, 2.0))
+            } else {
+                (l.im.abs() <= 1e-12 * scale).then_some((j, 1.0))
+            }
+        })
+        .collect()
+}
+
 /// One vibration mode.
 #[derive(Debug, Clone)]
 #[non_exhaustive]

@@ -445,19 +445,7 @@ fn modal_recursion(ss: &StateSpace, dt_s: f64, phi: &DMatrix<f64>, b: &DMatrix<f
     let (lambda, v) = super::modal::eigen(&ss.a)?;
     let vinv = v.clone().try_inverse()?;
     // Keep one mode of each conjugate pair (Im λ > 0, folded ×2) and every real mode.
-    let scale = lambda
-        .iter()
-        .map(|l| l.norm())
-        .fold(0.0, f64::max)
-        .max(f64::MIN_POSITIVE);
-    let mut kept: Vec<(usize, f64)> = Vec::new();
-    for (j, l) in lambda.iter().enumerate() {
-        if l.im > 1e-12 * scale {
-            kept.push((j, 2.0));
-        } else if l.im.abs() <= 1e-12 * scale {
-            kept.push((j, 1.0));
-        }
-    }
+    let kept = super::modal::kept_modes(&lambda);
     let nm = kept.len().div_ceil(LANES) * LANES;
     let nu = ss.n_inputs();
     let ny = ss.n_outputs();
