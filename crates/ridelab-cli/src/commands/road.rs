@@ -2,9 +2,11 @@
 
 use super::args::{Format, FormatArgs};
 use crate::table::{num, render};
+use ridelab::report::table::Table;
 use ridelab::road::Profile;
 use ridelab::road::read::{LengthUnit, ReadOptions, ReadReport, read_profile, to_csv};
 use ridelab::road::synth::{Method, RoadSpec, generate};
+use ridelab::roughness::continuous::{continuous_iri, localized_roughness};
 use ridelab::roughness::iri::{IN_PER_MI_PER_M_PER_KM, Roughness, roughness};
 use ridelab::roughness::iso8608::{self, N0};
 use serde_json::json;
@@ -73,6 +75,10 @@ pub enum RoadCommand {
     Iri(IriArgs),
     /// Welch PSD and ISO 8608 fit: Gd(n0), waviness, Gd(n0) at w = 2, class.
     Psd(PsdArgs),
+    /// Localized roughness: every stretch where the continuous IRI (MRI of two wheel paths) over
+    /// a short base exceeds a threshold (smoothness specifications, ProVAL's Smoothness
+    /// Assurance).
+    Localized(LocalizedArgs),
     /// Synthetic ISO 8608 road (CSV).
     Generate(GenerateArgs),
 }
@@ -83,6 +89,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         RoadCommand::Info(a) => info(a),
         RoadCommand::Iri(a) => iri(a),
         RoadCommand::Psd(a) => psd(a),
+        RoadCommand::Localized(a) => localized(a),
         RoadCommand::Generate(a) => generate_road(a),
     }
 }
@@ -106,6 +113,42 @@ pub struct IriArgs {
     pub segment: f64,
     #[command(flatten)]
     pub output: FormatArgs,
+}
+
+/// Arguments of `ridelab road localized`.
+#[derive(clap::Args)]
+pub struct LocalizedArgs {
+    #[command(flatten)]
+    pub profile: ProfileArgs,
+    /// Base length of the continuous index, m (25 ft = 7.62 m in the FHWA specification).
+    #[arg(long, default_value_t = 7.62, allow_negative_numbers = true)]
+    pub base: f64,
+    /// Threshold of the continuous index: m/km, or with a unit, e.g. 160in/mi or 2.5m/km.
+    #[arg(long, value_parser = threshold_m_per_km, allow_negative_numbers = true)]
+    pub threshold: f64,
+    /// Features shorter than this are dropped (and counted), m.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub min_length: f64,
+    /// Writes the continuous index (every wheel path's IRI and the MRI) to this CSV.
+    #[arg(long)]
+    pub series: Option<String>,
+    #[command(flatten)]
+    pub output: FormatArgs,
+}
+
+/// `--threshold`: a number in m/km, or with the unit `m/km` or `in/mi` after it.
+fn threshold_m_per_km(s: &str) -> Result<f64, String> {
+    let t = s.trim();
+    let (number, per) = if let Some(n) = t.strip_suffix("in/mi") {
+        (n, IN_PER_MI_PER_M_PER_KM)
+    } else {
+        (t.strip_suffix("m/km").unwrap_or(t), 1.0)
+    };
+    let x: f64 = number
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}': give a number in m/km, or one with its unit (160in/mi, 2.5m/km)"))?;
+    Ok(x / per)
 }
 
 /// Arguments of `ridelab road psd`.
@@ -286,6 +329,96 @@ pub fn iri(args: &IriArgs) -> anyhow::Result<()> {
                 vec!["segment", "start_m", "end_m", "iri_m_per_km", "rn"]
             };
             out!("{}", render(&header, &rows))?;
+            Ok(())
+        }
+    }
+}
+
+pub fn localized(args: &LocalizedArgs) -> anyhow::Result<()> {
+    let a = &args.profile;
+    let (p, report) = load(a)?;
+    let named = |option: &str, e: ridelab::Error| match e {
+        ridelab::Error::InvalidRequest(m) => ridelab::Error::InvalidRequest(format!("{option}: {m}")),
+        e => e,
+    };
+    let c = continuous_iri(&p, args.base).map_err(|e| named("--base", e))?;
+    let found = localized_roughness(&c, c.index_m_per_km(), args.threshold, args.min_length).map_err(|e| match e {
+        ridelab::Error::InvalidRequest(m) if m.starts_with("threshold") => {
+            ridelab::Error::InvalidRequest(format!("--threshold: {m}"))
+        }
+        e => named("--min-length", e),
+    })?;
+    let index = if c.mri_m_per_km.is_some() { "mri" } else { "iri" };
+    if let Some(path) = &args.series {
+        let mut table = Table::default().number("distance_m", (0..c.len()).map(|i| c.centre_m(i)).collect());
+        for (name, values) in &c.tracks {
+            table = table.number(&format!("iri_{name}_m_per_km"), values.clone());
+        }
+        if let Some(mri) = &c.mri_m_per_km {
+            table = table.number("mri_m_per_km", mri.clone());
+        }
+        ridelab::report::write_output(crate::output_path(path), &table.to_csv()?)?;
+    }
+    let in_mi = |x: f64| x * IN_PER_MI_PER_M_PER_KM;
+    match args.output.format {
+        Format::Json => super::print_json(&json!({
+            "file": a.profile, "base_m": c.base_m, "index": index,
+            "threshold_m_per_km": found.threshold_m_per_km, "threshold_in_per_mi": in_mi(found.threshold_m_per_km),
+            "min_length_m": found.min_length_m, "windows": c.len(), "warnings": report.warnings,
+            "features": found.features.iter().map(|f| json!({
+                "start_m": f.start_m, "end_m": f.end_m, "length_m": f.length_m,
+                "peak_m_per_km": f.peak_m_per_km, "peak_in_per_mi": in_mi(f.peak_m_per_km), "peak_at_m": f.peak_at_m,
+            })).collect::<Vec<_>>(),
+            "dropped_short": found.dropped_short, "total_length_m": found.total_length_m,
+        })),
+        Format::Table => {
+            outln!(
+                "{}: continuous {} over {} m, threshold {} m/km ({} in/mi): {} feature(s), {} m in all",
+                a.profile,
+                index.to_uppercase(),
+                num(c.base_m, 6),
+                num(found.threshold_m_per_km, 4),
+                num(in_mi(found.threshold_m_per_km), 4),
+                found.features.len(),
+                num(found.total_length_m, 6)
+            )?;
+            let rows: Vec<Vec<String>> = found
+                .features
+                .iter()
+                .map(|f| {
+                    vec![
+                        num(f.start_m, 6),
+                        num(f.end_m, 6),
+                        num(f.length_m, 6),
+                        format!("{:.3}", f.peak_m_per_km),
+                        format!("{:.1}", in_mi(f.peak_m_per_km)),
+                        num(f.peak_at_m, 6),
+                    ]
+                })
+                .collect();
+            if !rows.is_empty() {
+                out!(
+                    "{}",
+                    render(
+                        &[
+                            "start_m",
+                            "end_m",
+                            "length_m",
+                            "peak_m_per_km",
+                            "peak_in_per_mi",
+                            "peak_at_m"
+                        ],
+                        &rows
+                    )
+                )?;
+            }
+            if found.dropped_short > 0 {
+                outln!(
+                    "{} feature(s) shorter than {} m not listed",
+                    found.dropped_short,
+                    num(found.min_length_m, 6)
+                )?;
+            }
             Ok(())
         }
     }

@@ -1,4 +1,4 @@
-//! `ridelab road info|iri|psd|generate`.
+//! `ridelab road info|iri|psd|localized|generate`.
 
 use super::common::{ridelab, shared_profile, temp_dir};
 
@@ -71,4 +71,74 @@ fn road_errors_name_the_file_and_line() {
     ridelab(&["road", "iri", &shared_profile("sroubek-sorel-profile_1.txt")])
         .opt("--segment", "0")
         .fails(2, &["segment length 0 m must be > 0"]);
+}
+
+#[test]
+fn road_localized_lists_the_stretches_above_the_threshold_and_writes_the_series() {
+    // The two-path example survey (a class C road): its continuous MRI over 25 ft, a threshold
+    // in in/mi equal to one in m/km, the features within the series' own stretches above it.
+    let survey = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/examples/survey.csv");
+    let dir = temp_dir("localized");
+    let series = dir.join("ciri.csv");
+    let v = ridelab(&["road", "localized", survey])
+        .opt("--threshold", "600in/mi")
+        .opt("--series", &series)
+        .format_json();
+    let w = ridelab(&["road", "localized", survey])
+        .opt("--threshold", (600.0 / 63.36).to_string())
+        .format_json();
+    assert_eq!(v["features"], w["features"]);
+    assert_eq!((v["index"].as_str(), v["base_m"].as_f64()), (Some("mri"), Some(7.6)));
+    let features = v["features"].as_array().unwrap();
+    assert!(!features.is_empty(), "{v}");
+    let text = std::fs::read_to_string(&series).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("distance_m,iri_left_m_per_km,iri_right_m_per_km,mri_m_per_km")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len() as u64, v["windows"].as_u64().unwrap());
+    let threshold = v["threshold_m_per_km"].as_f64().unwrap();
+    // Every listed feature is a maximal run of the series above the threshold.
+    let above: Vec<(f64, f64)> = rows.iter().filter(|r| r[3] > threshold).map(|r| (r[0], r[3])).collect();
+    let listed: f64 = features.iter().map(|f| f["length_m"].as_f64().unwrap()).sum();
+    assert!(
+        (listed - above.len() as f64 * 0.1).abs() < 1e-6,
+        "{listed} m listed, {} windows above",
+        above.len()
+    );
+    for f in features {
+        let (start, end, peak) = (
+            f["start_m"].as_f64().unwrap(),
+            f["end_m"].as_f64().unwrap(),
+            f["peak_m_per_km"].as_f64().unwrap(),
+        );
+        let inside: Vec<f64> = above
+            .iter()
+            .filter(|(x, _)| *x >= start - 1e-9 && *x <= end + 1e-9)
+            .map(|a| a.1)
+            .collect();
+        assert!((inside.iter().cloned().fold(0.0, f64::max) - peak).abs() < 1e-9, "{f}");
+    }
+    let table = ridelab(&["road", "localized", survey])
+        .opt("--threshold", "600in/mi")
+        .ok()
+        .stdout;
+    assert!(
+        table.contains("continuous MRI over 7.6") && table.contains("peak_in_per_mi"),
+        "{table}"
+    );
+    ridelab(&["road", "localized", survey])
+        .opt("--threshold", "fast")
+        .fails(2, &["'fast': give a number in m/km"]);
+    ridelab(&["road", "localized", survey])
+        .opt("--threshold", "2")
+        .opt("--base", "0")
+        .fails(2, &["--base: base length 0 m must be > 0"]);
+    ridelab(&["road", "localized", survey])
+        .opt("--threshold", "-1")
+        .fails(2, &["--threshold: threshold -1 m/km"]);
 }

@@ -11,6 +11,7 @@ mod contact;
 mod events;
 mod fuzz_readers;
 mod golden_car;
+mod localized;
 mod plots;
 mod properties;
 mod refusals;
