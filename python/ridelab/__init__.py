@@ -346,6 +346,44 @@ class Road:
         """
         return _frame(self._h.iri(segment_m))
 
+    def continuous_iri(self, base_m: float = 7.62):
+        """The continuous IRI of every wheel path over a sliding base (and the continuous MRI of
+        two paths): the mean rectified slope of the Golden Car over every window of
+        ``round(base_m / spacing)`` sample intervals, at the window's centre (as smoothness
+        specifications and ProVAL's Smoothness Assurance compute it; docs/methods.md §5).
+
+        Returns
+        -------
+        pandas.DataFrame
+            ``distance_m`` (window centres), ``iri_left_m_per_km`` and ``iri_right_m_per_km``
+            (``iri_left_m_per_km`` alone for one path), ``mri_m_per_km`` for two — as
+            ``ridelab road localized --series`` writes them; ``attrs["base_m"]`` is the base
+            used (a whole number of intervals).
+        """
+        columns, base = self._h.continuous_iri(float(base_m))
+        df = _frame(columns)
+        df.attrs["base_m"] = base
+        return df
+
+    def localized_roughness(self, threshold_m_per_km: float, base_m: float = 7.62, min_length_m: float = 0.0):
+        """Localized roughness: every stretch where the continuous MRI (IRI of one path) over
+        ``base_m`` exceeds ``threshold_m_per_km`` (``ridelab road localized``; 1 m/km =
+        63.36 in/mi, so 160 in/mi is ``160 / 63.36``).
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per feature: ``start_m``, ``end_m`` (first and last window centre above),
+            ``length_m``, ``peak_m_per_km``, ``peak_at_m``. ``attrs`` holds ``base_m``,
+            ``index`` (``"mri"`` or ``"iri"``), ``threshold_m_per_km``, ``min_length_m``,
+            ``dropped_short`` (features shorter than ``min_length_m``), ``total_length_m`` and
+            ``windows``.
+        """
+        columns, totals = self._h.localized_roughness(float(threshold_m_per_km), float(base_m), float(min_length_m))
+        df = _frame(columns)
+        df.attrs.update(totals)
+        return df
+
     def iso8608_fit(self):
         """The ISO 8608 fit of each wheel path (Welch PSD averaged in one-third-octave bands,
         straight line in log–log over 0.011–2.83 cycles/m).

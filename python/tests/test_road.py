@@ -61,3 +61,33 @@ def test_course_and_event():
     assert bump.is_event
     with pytest.raises(ridelab.RidelabError, match="event road has no profile"):
         bump.left_m
+
+
+def test_continuous_iri_and_localized_roughness_equal_the_cli(cli, tmp_path):
+    import pandas as pd
+
+    survey = ROOT / "docs" / "examples" / "survey.csv"
+    series = tmp_path / "ciri.csv"
+    doc = json.loads(
+        cli("road", "localized", str(survey), "--threshold", "9", "--series", str(series), "--format", "json")
+    )
+    road = ridelab.Road.from_file(str(survey))
+    c = road.continuous_iri()
+    want = pd.read_csv(series)
+    assert list(c.columns) == list(want.columns) == ["distance_m", "iri_left_m_per_km", "iri_right_m_per_km", "mri_m_per_km"]
+    assert c.attrs["base_m"] == doc["base_m"] == pytest.approx(7.6)
+    pd.testing.assert_frame_equal(c, want, check_exact=True)
+    found = road.localized_roughness(9.0)
+    assert len(found) == len(doc["features"]) > 0
+    for (_, row), f in zip(found.iterrows(), doc["features"]):
+        for key in ("start_m", "end_m", "length_m", "peak_m_per_km", "peak_at_m"):
+            assert row[key] == f[key], key
+    for key in ("base_m", "index", "threshold_m_per_km", "min_length_m", "dropped_short", "total_length_m", "windows"):
+        assert found.attrs[key] == doc[key], key
+    # Each feature is a maximal run of the continuous MRI above the threshold.
+    above = c["mri_m_per_km"] > 9.0
+    assert above.sum() * road.spacing_m == pytest.approx(found["length_m"].sum())
+    with pytest.raises(ridelab.RidelabError, match="threshold -1 m/km"):
+        road.localized_roughness(-1.0)
+    with pytest.raises(ridelab.RidelabError, match="base length 0 m must be > 0"):
+        road.continuous_iri(0.0)

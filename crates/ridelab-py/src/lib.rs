@@ -23,7 +23,7 @@ use ridelab::ride::{self, Plan, Record, Ride, SetRule};
 use ridelab::road::contact::Contact;
 use ridelab::road::read::{LengthUnit, OptionSpelling, ReadOptions, read_profile};
 use ridelab::road::{Event, Profile};
-use ridelab::roughness::{iri, iso8608};
+use ridelab::roughness::{continuous, iri, iso8608};
 use ridelab::vehicle::validate::ModelDoc;
 use ridelab::vehicle::{SetChoice, Vehicle};
 use ridelab::{DataError, Error, ModelError};
@@ -595,6 +595,58 @@ impl RoadHandle {
     #[pyo3(signature = (segment_m=None))]
     fn iri<'py>(&self, py: Python<'py>, segment_m: Option<f64>) -> PyResult<Bound<'py, PyDict>> {
         roughness_of(py, self.profile()?, segment_m)
+    }
+
+    /// The continuous IRI over `base_m` ([`continuous::continuous_iri`]): columns `distance_m`,
+    /// `iri_<path>_m_per_km` per wheel path and `mri_m_per_km` of two, as
+    /// `ridelab road localized --series` writes them, and the base used.
+    fn continuous_iri<'py>(&self, py: Python<'py>, base_m: f64) -> PyResult<(Bound<'py, PyDict>, f64)> {
+        let p = self.profile()?;
+        let c = py.detach(|| continuous::continuous_iri(p, base_m)).map_err(to_py)?;
+        let d = PyDict::new(py);
+        d.set_item("distance_m", (0..c.len()).map(|i| c.centre_m(i)).collect::<Vec<_>>())?;
+        for (name, values) in &c.tracks {
+            d.set_item(format!("iri_{name}_m_per_km"), values)?;
+        }
+        if let Some(mri) = &c.mri_m_per_km {
+            d.set_item("mri_m_per_km", mri)?;
+        }
+        Ok((d, c.base_m))
+    }
+
+    /// Localized roughness ([`continuous::localized_roughness`]) of the continuous MRI (IRI of one
+    /// path) over `base_m`: the features' columns, and the search's totals.
+    fn localized_roughness<'py>(
+        &self,
+        py: Python<'py>,
+        threshold_m_per_km: f64,
+        base_m: f64,
+        min_length_m: f64,
+    ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+        let p = self.profile()?;
+        let (c, found) = py
+            .detach(|| {
+                let c = continuous::continuous_iri(p, base_m)?;
+                let found = continuous::localized_roughness(&c, c.index_m_per_km(), threshold_m_per_km, min_length_m)?;
+                Ok::<_, ridelab::Error>((c, found))
+            })
+            .map_err(to_py)?;
+        let f = &found.features;
+        let d = PyDict::new(py);
+        d.set_item("start_m", f.iter().map(|x| x.start_m).collect::<Vec<_>>())?;
+        d.set_item("end_m", f.iter().map(|x| x.end_m).collect::<Vec<_>>())?;
+        d.set_item("length_m", f.iter().map(|x| x.length_m).collect::<Vec<_>>())?;
+        d.set_item("peak_m_per_km", f.iter().map(|x| x.peak_m_per_km).collect::<Vec<_>>())?;
+        d.set_item("peak_at_m", f.iter().map(|x| x.peak_at_m).collect::<Vec<_>>())?;
+        let totals = PyDict::new(py);
+        totals.set_item("base_m", c.base_m)?;
+        totals.set_item("index", if c.mri_m_per_km.is_some() { "mri" } else { "iri" })?;
+        totals.set_item("threshold_m_per_km", found.threshold_m_per_km)?;
+        totals.set_item("min_length_m", found.min_length_m)?;
+        totals.set_item("dropped_short", found.dropped_short)?;
+        totals.set_item("total_length_m", found.total_length_m)?;
+        totals.set_item("windows", c.len())?;
+        Ok((d, totals))
     }
 
     /// One row per wheel path: the free-waviness and w = 2 fits and the class.
