@@ -9,6 +9,7 @@ use ridelab::road::synth::{Method, RoadSpec, generate};
 use ridelab::roughness::continuous::{continuous_iri, localized_roughness};
 use ridelab::roughness::iri::{IN_PER_MI_PER_M_PER_KM, Roughness, roughness};
 use ridelab::roughness::iso8608::{self, N0};
+use ridelab::roughness::limits::{Index, Limit};
 use serde_json::json;
 
 /// How to read a profile file: the options of every command that reads one.
@@ -111,8 +112,17 @@ pub struct IriArgs {
     /// Segment length, m (segments start at the profile's first distance).
     #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
     pub segment: f64,
+    /// An acceptance limit per segment, INDEX=VALUE (repeatable): iri, mri, hri at or below the
+    /// value (m/km, or e.g. mri=95in/mi), rn at or above it (0–5).
+    #[arg(long = "limit", value_parser = limit, allow_negative_numbers = true)]
+    pub limits: Vec<Limit>,
     #[command(flatten)]
     pub output: FormatArgs,
+}
+
+/// `--limit INDEX=VALUE` by the library's parser.
+fn limit(s: &str) -> Result<Limit, String> {
+    Limit::parse(s).map_err(|e| e.to_string())
 }
 
 /// Arguments of `ridelab road localized`.
@@ -285,10 +295,29 @@ pub fn iri(args: &IriArgs) -> anyhow::Result<()> {
         errln!("warning: {}: {w}", a.profile);
         warnings.push(w);
     }
+    let limits = &args.limits;
+    let passing = segments.iter().filter(|r| limits.iter().all(|l| l.passes(r))).count();
+    let judged = |r: &Roughness| {
+        let mut v = roughness_json(r);
+        if !limits.is_empty() {
+            v["pass"] = limits
+                .iter()
+                .map(|l| (l.index.name().to_string(), json!(l.passes(r))))
+                .collect::<serde_json::Map<_, _>>()
+                .into();
+        }
+        v
+    };
     match format {
         Format::Json => super::print_json(&json!({
             "file": a.profile, "segment_m": segment_m, "warnings": warnings,
-            "segments": segments.iter().map(roughness_json).collect::<Vec<_>>(),
+            "limits": limits.iter().map(|l| json!({
+                "index": l.index.name(), "value": l.value,
+                "unit": if l.index == Index::Rn { "" } else { "m/km" },
+                "passes": if l.index == Index::Rn { "at or above" } else { "at or below" },
+            })).collect::<Vec<_>>(),
+            "segments_passing": if limits.is_empty() { json!(null) } else { json!(passing) },
+            "segments": segments.iter().map(judged).collect::<Vec<_>>(),
             "overall": roughness_json(&overall),
         })),
         Format::Table => {
@@ -311,10 +340,27 @@ pub fn iri(args: &IriArgs) -> anyhow::Result<()> {
             let mut rows: Vec<Vec<String>> = segments
                 .iter()
                 .enumerate()
-                .map(|(i, r)| row(r, (i + 1).to_string()))
+                .map(|(i, r)| {
+                    let mut v = row(r, (i + 1).to_string());
+                    v.extend(
+                        limits
+                            .iter()
+                            .map(|l| if l.passes(r) { "pass" } else { "FAIL" }.to_string()),
+                    );
+                    v
+                })
                 .collect();
-            rows.push(row(&overall, "all".into()));
-            let header: Vec<&str> = if two {
+            let mut all = row(&overall, "all".into());
+            all.extend(limits.iter().map(|_| "-".to_string()));
+            rows.push(all);
+            let judged_by: Vec<String> = limits
+                .iter()
+                .map(|l| match l.index {
+                    Index::Rn => format!("rn>={}", num(l.value, 3)),
+                    _ => format!("{}<={}", l.index.name(), num(l.value, 4)),
+                })
+                .collect();
+            let mut header: Vec<&str> = if two {
                 vec![
                     "segment",
                     "start_m",
@@ -328,7 +374,15 @@ pub fn iri(args: &IriArgs) -> anyhow::Result<()> {
             } else {
                 vec!["segment", "start_m", "end_m", "iri_m_per_km", "rn"]
             };
+            header.extend(judged_by.iter().map(String::as_str));
             out!("{}", render(&header, &rows))?;
+            if !limits.is_empty() {
+                outln!(
+                    "{passing} of {} segments meet every limit ({})",
+                    segments.len(),
+                    judged_by.join(", ")
+                )?;
+            }
             Ok(())
         }
     }

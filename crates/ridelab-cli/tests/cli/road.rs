@@ -142,3 +142,51 @@ fn road_localized_lists_the_stretches_above_the_threshold_and_writes_the_series(
         .opt("--threshold", "-1")
         .fails(2, &["--threshold: threshold -1 m/km"]);
 }
+
+#[test]
+fn road_iri_judges_each_segment_against_the_limits() {
+    let survey = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/examples/survey.csv");
+    let v = ridelab(&["road", "iri", survey])
+        .opt("--segment", "100")
+        .opt("--limit", "mri=550in/mi")
+        .opt("--limit", "iri=9")
+        .opt("--limit", "rn=0.7")
+        .format_json();
+    let segments = v["segments"].as_array().unwrap();
+    let mri_limit = 550.0 / 63.36;
+    assert!((v["limits"][0]["value"].as_f64().unwrap() - mri_limit).abs() < 1e-12);
+    assert_eq!(v["limits"][2]["passes"], "at or above");
+    let mut passing = 0;
+    for s in segments {
+        let f = |k: &str| s[k].as_f64().unwrap();
+        let want = [
+            f("mri_m_per_km") <= mri_limit,
+            f("iri_left_m_per_km").max(f("iri_right_m_per_km")) <= 9.0,
+            f("rn") >= 0.7,
+        ];
+        let got = [&s["pass"]["mri"], &s["pass"]["iri"], &s["pass"]["rn"]].map(|b| b.as_bool().unwrap());
+        assert_eq!(got, want, "{s}");
+        passing += usize::from(want.iter().all(|&p| p));
+    }
+    assert_eq!(v["segments_passing"].as_u64(), Some(passing as u64));
+    // Not every segment passes and not every one fails: the limits sit inside the survey's range.
+    assert!(
+        passing > 0 && passing < segments.len(),
+        "{passing} of {}",
+        segments.len()
+    );
+    let table = ridelab(&["road", "iri", survey])
+        .opt("--limit", "mri=550in/mi")
+        .ok()
+        .stdout;
+    assert!(table.contains("mri<=8.681") && table.contains("FAIL"), "{table}");
+    assert!(
+        table.contains(" of 5 segments meet every limit (mri<=8.681)"),
+        "{table}"
+    );
+    let plain = ridelab(&["road", "iri", survey]).format_json();
+    assert!(plain["segments"][0].get("pass").is_none() && plain["segments_passing"].is_null());
+    ridelab(&["road", "iri", survey])
+        .opt("--limit", "pi=3")
+        .fails(2, &["limit 'pi=3': the index is one of iri, mri, hri, rn"]);
+}
