@@ -6,7 +6,7 @@ use ridelab::report::table::Table;
 use ridelab::road::Profile;
 use ridelab::road::read::{LengthUnit, ReadOptions, ReadReport, read_profile, to_csv};
 use ridelab::road::synth::{Method, RoadSpec, generate};
-use ridelab::roughness::continuous::{continuous_iri, localized_roughness};
+use ridelab::roughness::continuous::{continuous_iri, histogram, localized_roughness};
 use ridelab::roughness::iri::{IN_PER_MI_PER_M_PER_KM, Roughness, roughness};
 use ridelab::roughness::iso8608::{self, N0};
 use ridelab::roughness::limits::{Index, Limit};
@@ -142,6 +142,12 @@ pub struct LocalizedArgs {
     /// Writes the continuous index (every wheel path's IRI and the MRI) to this CSV.
     #[arg(long)]
     pub series: Option<String>,
+    /// Draws the continuous index along the road with the threshold to this SVG.
+    #[arg(long)]
+    pub plot: Option<String>,
+    /// Adds the roughness histogram of the continuous index, bins of this width, m/km.
+    #[arg(long, allow_negative_numbers = true)]
+    pub histogram: Option<f64>,
     #[command(flatten)]
     pub output: FormatArgs,
 }
@@ -403,6 +409,11 @@ pub fn localized(args: &LocalizedArgs) -> anyhow::Result<()> {
         e => named("--min-length", e),
     })?;
     let index = if c.mri_m_per_km.is_some() { "mri" } else { "iri" };
+    let bins = args
+        .histogram
+        .map(|w| histogram(&c, c.index_m_per_km(), w))
+        .transpose()
+        .map_err(|e| named("--histogram", e))?;
     if let Some(path) = &args.series {
         let mut table = Table::default().number("distance_m", (0..c.len()).map(|i| c.centre_m(i)).collect());
         for (name, values) in &c.tracks {
@@ -412,6 +423,19 @@ pub fn localized(args: &LocalizedArgs) -> anyhow::Result<()> {
             table = table.number("mri_m_per_km", mri.clone());
         }
         ridelab::report::write_output(crate::output_path(path), &table.to_csv()?)?;
+    }
+    if let Some(path) = &args.plot {
+        let panel = ridelab::report::plot::continuous_panel(
+            format!(
+                "{}: continuous {} and localized roughness",
+                a.profile,
+                index.to_uppercase()
+            ),
+            &c,
+            found.threshold_m_per_km,
+        );
+        let svg = ridelab::report::plot::svg(&[panel], 1000, 450)?;
+        ridelab::report::write_output(crate::output_path(path), svg.as_bytes())?;
     }
     let in_mi = |x: f64| x * IN_PER_MI_PER_M_PER_KM;
     match args.output.format {
@@ -424,6 +448,10 @@ pub fn localized(args: &LocalizedArgs) -> anyhow::Result<()> {
                 "peak_m_per_km": f.peak_m_per_km, "peak_in_per_mi": in_mi(f.peak_m_per_km), "peak_at_m": f.peak_at_m,
             })).collect::<Vec<_>>(),
             "dropped_short": found.dropped_short, "total_length_m": found.total_length_m,
+            "histogram": bins.as_ref().map(|b| b.iter().map(|b| json!({
+                "from_m_per_km": b.from_m_per_km, "to_m_per_km": b.to_m_per_km,
+                "length_m": b.length_m, "share": b.share,
+            })).collect::<Vec<_>>()),
         })),
         Format::Table => {
             outln!(
@@ -471,6 +499,24 @@ pub fn localized(args: &LocalizedArgs) -> anyhow::Result<()> {
                     "{} feature(s) shorter than {} m not listed",
                     found.dropped_short,
                     num(found.min_length_m, 6)
+                )?;
+            }
+            if let Some(bins) = &bins {
+                let rows: Vec<Vec<String>> = bins
+                    .iter()
+                    .map(|b| {
+                        vec![
+                            num(b.from_m_per_km, 4),
+                            num(b.to_m_per_km, 4),
+                            num(b.length_m, 6),
+                            format!("{:.2}", 100.0 * b.share),
+                        ]
+                    })
+                    .collect();
+                outln!("roughness histogram of the continuous {}:", index.to_uppercase())?;
+                out!(
+                    "{}",
+                    render(&["from_m_per_km", "to_m_per_km", "length_m", "share_pct"], &rows)
                 )?;
             }
             Ok(())

@@ -80,10 +80,16 @@ fn road_localized_lists_the_stretches_above_the_threshold_and_writes_the_series(
     let survey = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/examples/survey.csv");
     let dir = temp_dir("localized");
     let series = dir.join("ciri.csv");
+    let plot = dir.join("ciri.svg");
     let v = ridelab(&["road", "localized", survey])
         .opt("--threshold", "600in/mi")
         .opt("--series", &series)
+        .opt("--plot", &plot)
         .format_json();
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    for label in ["<svg", "IRI left", "IRI right", "MRI", "threshold 9.470 m/km"] {
+        assert!(svg.contains(label), "{label} not in the plot");
+    }
     let w = ridelab(&["road", "localized", survey])
         .opt("--threshold", (600.0 / 63.36).to_string())
         .format_json();

@@ -196,6 +196,41 @@ pub fn road_psd_panel(title: String, fits: &[(&str, crate::roughness::iso8608::I
     }
 }
 
+/// The continuous index along the road (every wheel path's IRI and the MRI of two, from
+/// [`crate::roughness::continuous::continuous_iri`]), decimated to keep its peaks, with the
+/// localized-roughness threshold as a labelled reference line.
+pub fn continuous_panel(title: String, c: &crate::roughness::continuous::Continuous, threshold_m_per_km: f64) -> Panel {
+    let x: Vec<f64> = (0..c.len()).map(|i| c.centre_m(i)).collect();
+    let mut lines: Vec<(String, &[f64])> = c
+        .tracks
+        .iter()
+        .map(|(name, v)| (format!("IRI {name}"), v.as_slice()))
+        .collect();
+    if let Some(mri) = &c.mri_m_per_km {
+        lines.push(("MRI".to_string(), mri.as_slice()));
+    }
+    let series = lines
+        .into_iter()
+        .map(|(label, y)| {
+            let (x, y) = decimate(&x, y, 2000);
+            Series { label, x, y }
+        })
+        .collect();
+    let (first, last) = (c.centre_m(0), c.centre_m(c.len().saturating_sub(1)));
+    Panel {
+        title,
+        x_label: "distance [m] (window centres)".into(),
+        y_label: format!("continuous IRI over {:.3} m [m/km]", c.base_m),
+        series,
+        references: vec![Series {
+            label: format!("threshold {threshold_m_per_km:.3} m/km"),
+            x: vec![first, last],
+            y: vec![threshold_m_per_km; 2],
+        }],
+        ..Panel::default()
+    }
+}
+
 static FONT: Once = Once::new();
 
 fn register_font() {

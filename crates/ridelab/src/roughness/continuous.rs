@@ -253,6 +253,53 @@ pub fn localized_roughness(
     })
 }
 
+/// One bin of a roughness histogram.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct Bin {
+    /// Lower edge (inclusive), m/km.
+    pub from_m_per_km: f64,
+    /// Upper edge (exclusive), m/km.
+    pub to_m_per_km: f64,
+    /// Length of road whose window centres fall in the bin, m (one sample interval each).
+    pub length_m: f64,
+    /// Share of the windows in the bin.
+    pub share: f64,
+}
+
+/// The roughness histogram of a continuous index (the distribution ProVAL's Smoothness
+/// Assurance reports and some agencies pay by): the windows of `c` binned by `index` in bins
+/// of `bin_m_per_km` from 0 up to the bin holding the largest value, every bin listed.
+pub fn histogram(c: &Continuous, index: &[f64], bin_m_per_km: f64) -> Result<Vec<Bin>, Error> {
+    if !(bin_m_per_km.is_finite() && bin_m_per_km > 0.0) {
+        return Err(Error::InvalidRequest(format!(
+            "histogram bin width {bin_m_per_km} m/km must be > 0"
+        )));
+    }
+    let largest = index.iter().cloned().fold(0.0, f64::max);
+    let n_bins = ((largest / bin_m_per_km).floor() as usize + 1).min(100_000);
+    if (largest / bin_m_per_km) >= 100_000.0 {
+        return Err(Error::InvalidRequest(format!(
+            "histogram bin width {bin_m_per_km} m/km makes more than 100000 bins up to {largest:.3} m/km"
+        )));
+    }
+    let mut counts = vec![0usize; n_bins];
+    for &v in index {
+        counts[((v / bin_m_per_km).floor() as usize).min(n_bins - 1)] += 1;
+    }
+    let total = index.len().max(1) as f64;
+    Ok(counts
+        .iter()
+        .enumerate()
+        .map(|(i, &n)| Bin {
+            from_m_per_km: i as f64 * bin_m_per_km,
+            to_m_per_km: (i + 1) as f64 * bin_m_per_km,
+            length_m: n as f64 * c.spacing_m,
+            share: n as f64 / total,
+        })
+        .collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -2,7 +2,7 @@
 
 use ridelab::road::Profile;
 use ridelab::road::synth::{RoadSpec, generate};
-use ridelab::roughness::continuous::{continuous_iri, localized_roughness};
+use ridelab::roughness::continuous::{continuous_iri, histogram, localized_roughness};
 use ridelab::roughness::iri::roughness;
 
 #[test]
@@ -126,5 +126,36 @@ fn bad_bases_thresholds_and_lengths_are_refused() {
             .unwrap_err()
             .to_string()
             .contains("too short")
+    );
+}
+
+#[test]
+fn the_roughness_histogram_counts_every_window_once() {
+    let c = continuous_iri(&bumpy(true), 7.62).unwrap();
+    let index = c.index_m_per_km();
+    let bins = histogram(&c, index, 0.25).unwrap();
+    let largest = index.iter().cloned().fold(0.0, f64::max);
+    assert_eq!(bins.len(), (largest / 0.25).floor() as usize + 1);
+    assert!((bins.iter().map(|b| b.share).sum::<f64>() - 1.0).abs() < 1e-12);
+    assert!((bins.iter().map(|b| b.length_m).sum::<f64>() - c.len() as f64 * 0.025).abs() < 1e-6);
+    // Each bin holds exactly the windows whose value lies in it.
+    for b in &bins {
+        let n = index
+            .iter()
+            .filter(|&&v| v >= b.from_m_per_km && v < b.to_m_per_km)
+            .count();
+        assert!((b.length_m - n as f64 * 0.025).abs() < 1e-9, "{b:?}: {n} windows");
+    }
+    assert!(
+        histogram(&c, index, 0.0)
+            .unwrap_err()
+            .to_string()
+            .contains("must be > 0")
+    );
+    assert!(
+        histogram(&c, index, 1e-9)
+            .unwrap_err()
+            .to_string()
+            .contains("more than 100000 bins")
     );
 }
