@@ -154,17 +154,8 @@ pub struct LocalizedArgs {
 
 /// `--threshold`: a number in m/km, or with the unit `m/km` or `in/mi` after it.
 fn threshold_m_per_km(s: &str) -> Result<f64, String> {
-    let t = s.trim();
-    let (number, per) = if let Some(n) = t.strip_suffix("in/mi") {
-        (n, IN_PER_MI_PER_M_PER_KM)
-    } else {
-        (t.strip_suffix("m/km").unwrap_or(t), 1.0)
-    };
-    let x: f64 = number
-        .trim()
-        .parse()
-        .map_err(|_| format!("'{s}': give a number in m/km, or one with its unit (160in/mi, 2.5m/km)"))?;
-    Ok(x / per)
+    ridelab::roughness::limits::m_per_km(s)
+        .ok_or_else(|| format!("'{s}': give a number in m/km, or one with its unit (160in/mi, 2.5m/km)"))
 }
 
 /// Arguments of `ridelab road psd`.

@@ -10,6 +10,17 @@
 use super::iri::{IN_PER_MI_PER_M_PER_KM, Roughness};
 use crate::error::Error;
 
+/// A roughness value in m/km: a number, or a number with `m/km` or `in/mi` after it
+/// (`160in/mi`, `2.5 m/km`); `None` when it is not one.
+pub fn m_per_km(text: &str) -> Option<f64> {
+    let t = text.trim();
+    let (number, per) = match t.strip_suffix("in/mi") {
+        Some(n) => (n, IN_PER_MI_PER_M_PER_KM),
+        None => (t.strip_suffix("m/km").unwrap_or(t), 1.0),
+    };
+    number.trim().parse::<f64>().ok().map(|x| x / per)
+}
+
 /// The index a limit is on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Index {
@@ -59,17 +70,11 @@ impl Limit {
             "rn" => Index::Rn,
             _ => return Err(bad("the index is one of iri, mri, hri, rn")),
         };
-        let v = value.trim();
-        let (number, per) = match (index, v.strip_suffix("in/mi")) {
-            (Index::Rn, _) => (v, 1.0),
-            (_, Some(n)) => (n, IN_PER_MI_PER_M_PER_KM),
-            (_, None) => (v.strip_suffix("m/km").unwrap_or(v), 1.0),
-        };
-        let x: f64 = number
-            .trim()
-            .parse()
-            .map_err(|_| bad("the value is a number (m/km, or with in/mi or m/km after it; rn: 0–5)"))?;
-        let value = x / per;
+        let value = match index {
+            Index::Rn => value.trim().parse().ok(),
+            _ => m_per_km(value),
+        }
+        .ok_or_else(|| bad("the value is a number (m/km, or with in/mi or m/km after it; rn: 0–5)"))?;
         let ok = match index {
             Index::Rn => (0.0..=5.0).contains(&value),
             _ => value.is_finite() && value >= 0.0,
