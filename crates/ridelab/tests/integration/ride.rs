@@ -357,6 +357,68 @@ fn the_12dof_car_with_stops_run_linear_is_the_built_in_model_bit_for_bit() {
 }
 
 #[test]
+fn every_built_in_model_with_idle_nonlinear_elements_rides_as_its_linear_model() {
+    // Every built-in model with lift-off tyres and stops 0.3 m away (full-car-8dof-kumar with
+    // its dampers' two rates set equal, to their mean) over a 5 mm bump: nothing leaves its
+    // linear range, so the nonlinear solver's run (the dense first-order-hold recursion) is the
+    // linear ride's (the modal recursion, accepted when it reproduces the dense matrices to
+    // 1e-10) to that tolerance of each output's peak: the two exact linear recursions' own
+    // agreement, not a modelling difference.
+    let bump = ridelab::road::events::Event::parse("half-sine:0.005,1.0").unwrap();
+    for (name, text) in ridelab::vehicle::BUILT_IN {
+        let mut text = text
+            .replace("front_c_compression = 1230.0", "front_c_compression = 2460.0")
+            .replace("front_c_rebound = 3690.0", "front_c_rebound = 2460.0")
+            .replace("rear_c_compression = 1140.5", "rear_c_compression = 2281.0")
+            .replace("rear_c_rebound = 3421.5", "rear_c_rebound = 2281.0");
+        if !text.contains("lift_off = true") {
+            text = text.replace("lower = \"road\"\n", "lower = \"road\"\nlift_off = true\n");
+            // A stop on every element that is not a tyre and has a stiffness.
+            let mut out = String::new();
+            for block in text.split("[[elements]]") {
+                if out.is_empty() {
+                    out.push_str(block);
+                    continue;
+                }
+                out.push_str("[[elements]]");
+                if block.contains("lower = \"road\"") || !block.contains("\nstiffness_n_m = ") {
+                    out.push_str(block);
+                } else {
+                    let end = block.find("\n\n").unwrap_or(block.len());
+                    out.push_str(&block[..end]);
+                    out.push_str("\nstops = { compression_m = 0.3, rebound_m = 0.3, stiffness_n_m = 1e6 }");
+                    out.push_str(&block[end..]);
+                }
+            }
+            text = out;
+        }
+        let v = common::from_text(&text).0;
+        assert!(v.is_nonlinear(), "{name}");
+        let settings = ridelab::ride::RideSettings::at_speed(30.0);
+        let profile = ridelab::ride::event_profile(&bump, &v, &settings).unwrap();
+        let nl = run(&Request::new(&v, &profile, 30.0).record(Record::Series)).unwrap();
+        let li = run(&Request::new(&v, &profile, 30.0).record(Record::Series).linear(true)).unwrap();
+        assert!(nl.nonlinear && !li.nonlinear, "{name}");
+        assert!(
+            nl.warnings.iter().any(|w| w.contains(": 0 events, 0 of")),
+            "{name}: {:?}",
+            nl.warnings
+        );
+        let (a, b) = (nl.series.unwrap().outputs, li.series.unwrap().outputs);
+        let worst = a
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| {
+                let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                x.iter().zip(y).fold(0.0f64, |m, (p, q)| m.max((p - q).abs())) / scale
+            })
+            .fold(0.0f64, f64::max);
+        eprintln!("{name}: idle nonlinear against linear, largest difference {worst:.2e} of each output's peak");
+        assert!(worst < 1e-10, "{name}: {worst:e}");
+    }
+}
+
+#[test]
 fn every_wheel_gets_tyre_results_whether_or_not_the_model_declares_its_tyre_force() {
     // The quarter car without its tyre-force output, linear and with lift-off, over the step:
     // the same tyre results as with the output, and the output list is the model's.
