@@ -297,11 +297,8 @@ pub fn iri(args: &IriArgs) -> anyhow::Result<()> {
     let judged = |r: &Roughness| {
         let mut v = roughness_json(r);
         if !limits.is_empty() {
-            v["pass"] = limits
-                .iter()
-                .map(|l| (l.index.name().to_string(), json!(l.passes(r))))
-                .collect::<serde_json::Map<_, _>>()
-                .into();
+            // In the order of `limits` (two limits may be on the same index).
+            v["pass"] = limits.iter().map(|l| json!(l.passes(r))).collect();
         }
         v
     };

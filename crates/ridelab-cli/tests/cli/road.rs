@@ -94,7 +94,8 @@ fn road_localized_lists_the_stretches_above_the_threshold_and_writes_the_series(
         .opt("--threshold", (600.0 / 63.36).to_string())
         .format_json();
     assert_eq!(v["features"], w["features"]);
-    assert_eq!((v["index"].as_str(), v["base_m"].as_f64()), (Some("mri"), Some(7.6)));
+    assert_eq!(v["index"], "mri");
+    assert!((v["base_m"].as_f64().unwrap() - 7.6).abs() < 1e-12, "{}", v["base_m"]);
     let features = v["features"].as_array().unwrap();
     assert!(!features.is_empty(), "{v}");
     let text = std::fs::read_to_string(&series).unwrap();
@@ -170,7 +171,7 @@ fn road_iri_judges_each_segment_against_the_limits() {
             f("iri_left_m_per_km").max(f("iri_right_m_per_km")) <= 9.0,
             f("rn") >= 0.7,
         ];
-        let got = [&s["pass"]["mri"], &s["pass"]["iri"], &s["pass"]["rn"]].map(|b| b.as_bool().unwrap());
+        let got = [&s["pass"][0], &s["pass"][1], &s["pass"][2]].map(|b| b.as_bool().unwrap());
         assert_eq!(got, want, "{s}");
         passing += usize::from(want.iter().all(|&p| p));
     }

@@ -6,7 +6,7 @@
 //!
 //! Two ways to the same three matrices:
 //!
-//! * [`block_exponential`]: one exponential of the block matrix `[[A, B, 0], [0, 0, I], [0, 0, 0]]·τ`,
+//! * [`block_exponential`]: one exponential of the block matrix `[[Aτ, Bτ, 0], [0, 0, I], [0, 0, 0]]`,
 //!   whose first block row is `[Φ, Ψ₀, Ψ₁/τ]` (Van Loan, *Computing integrals involving the matrix
 //!   exponential*, IEEE TAC 1978; Franklin, Powell & Workman, *Digital Control of Dynamic
 //!   Systems*, §6.3). Padé with scaling and squaring at dimension `n + 2m`: about `30·dim³` flops.
@@ -22,13 +22,15 @@
 //!
 //! The modal form is only as good as the eigenvector basis: [`ModalHold::new`] builds it and
 //! accepts it only when it reproduces the block exponential's three matrices to
-//! [`MODAL_TOLERANCE`] (relative, Frobenius) at the step lengths it is given (the slow path checks
+//! [`MODAL_TOLERANCE`] (relative: `Φ` as a whole, each input column on its own) at the step
+//! lengths it is given (the slow path checks
 //! the fast one); a defective or ill-conditioned `A` falls back to the block exponential.
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
-/// The modal matrices must reproduce the block exponential's to this, relative (Frobenius).
+/// The modal matrices must reproduce the block exponential's to this, relative
+/// ([`Hold::relative_error`]).
 pub const MODAL_TOLERANCE: f64 = 1e-10;
 
 /// `Φ`, `Ψ₀` and `Ψ₁/τ` of one step length (module docs).
@@ -43,12 +45,19 @@ pub struct Hold {
 }
 
 impl Hold {
-    /// The largest relative (Frobenius) difference of the three matrices from `other`'s.
+    /// The largest relative difference from `other`'s: of `Φ` (Frobenius) and of every column
+    /// of `Ψ₀` and `Ψ₁/τ` on its own (an input column of small scale, such as a force's, is held
+    /// to the same relative accuracy as the largest).
     pub fn relative_error(&self, other: &Hold) -> f64 {
         let rel = |a: &DMatrix<f64>, b: &DMatrix<f64>| (a - b).norm() / b.norm().max(f64::MIN_POSITIVE);
+        let columns = |a: &DMatrix<f64>, b: &DMatrix<f64>| {
+            (0..b.ncols())
+                .map(|j| (a.column(j) - b.column(j)).norm() / b.column(j).norm().max(f64::MIN_POSITIVE))
+                .fold(0.0, f64::max)
+        };
         rel(&self.phi, &other.phi)
-            .max(rel(&self.psi0, &other.psi0))
-            .max(rel(&self.psi1_over_len, &other.psi1_over_len))
+            .max(columns(&self.psi0, &other.psi0))
+            .max(columns(&self.psi1_over_len, &other.psi1_over_len))
     }
 }
 

@@ -1993,7 +1993,7 @@ mod tests {
             fast_stats.events.len(),
             fast_stats.sub_steps
         );
-        assert!(worst <= 1e-9 * scale, "{worst:e} of {scale:e}");
+        assert!(worst <= 1e-10 * scale, "{worst:e} of {scale:e}");
     }
 
     #[test]

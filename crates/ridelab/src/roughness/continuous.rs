@@ -6,9 +6,12 @@
 //!
 //! The IRI of a segment is the mean of the Golden Car's rectified slope `|ż_s − ż_u|/V` over the
 //! segment's slope intervals (`roughness/iri.rs`, ASTM E1926). The continuous IRI over a base
-//! length `L` is the same mean over a window of `w = round(L/Δx)` consecutive intervals, slid one
-//! sample at a time along the profile: window `i` holds the intervals `i … i + w − 1`, covers
-//! `[x₀ + iΔx, x₀ + (i + w)Δx]` and is reported at its centre `x₀ + (i + w/2)Δx`. The filter
+//! length `L` is the same mean over a window of `w = round(L/Δx)` consecutive slope intervals,
+//! slid one sample at a time along the profile: window `i` holds the slopes `i … i + w − 1` and is
+//! reported at `x₀ + (i + w/2)Δx`, slope `j` being placed at `x₀ + jΔx` as the fixed segments
+//! place it (below 0.25 m spacing a slope spans the 250 mm base from there, so the window's road
+//! reaches `(k − 1)Δx` further and the last `k − 1` intervals of the profile are in no window; at
+//! 25 mm that is 0.225 m). The filter
 //! runs once over the whole profile (its state is carried, as between fixed segments), so the
 //! window starting at a segment's first interval with `L` the segment length is that segment's
 //! IRI. Agencies use a short base for localized roughness (25 ft = 7.62 m in the FHWA
@@ -277,12 +280,12 @@ pub fn histogram(c: &Continuous, index: &[f64], bin_m_per_km: f64) -> Result<Vec
         )));
     }
     let largest = index.iter().cloned().fold(0.0, f64::max);
-    let n_bins = ((largest / bin_m_per_km).floor() as usize + 1).min(100_000);
     if (largest / bin_m_per_km) >= 100_000.0 {
         return Err(Error::InvalidRequest(format!(
             "histogram bin width {bin_m_per_km} m/km makes more than 100000 bins up to {largest:.3} m/km"
         )));
     }
+    let n_bins = (largest / bin_m_per_km).floor() as usize + 1;
     let mut counts = vec![0usize; n_bins];
     for &v in index {
         counts[((v / bin_m_per_km).floor() as usize).min(n_bins - 1)] += 1;

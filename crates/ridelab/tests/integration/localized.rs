@@ -36,7 +36,7 @@ fn the_continuous_iri_over_a_segment_long_base_is_the_segment_iri() {
         }
     }
     eprintln!("continuous over 100 m against the 100 m segments: largest relative difference {worst:e}");
-    assert!(worst < 1e-9, "{worst:e}");
+    assert!(worst < 1e-13, "{worst:e}");
 }
 
 /// A smooth road (600 m at 25 mm, one path: long waves of 3 mm and 40 m and 1 mm and 7.3 m) with
@@ -152,10 +152,8 @@ fn the_roughness_histogram_counts_every_window_once() {
             .to_string()
             .contains("must be > 0")
     );
-    assert!(
-        histogram(&c, index, 1e-9)
-            .unwrap_err()
-            .to_string()
-            .contains("more than 100000 bins")
-    );
+    for tiny in [1e-9, 1e-300] {
+        let e = histogram(&c, index, tiny).unwrap_err().to_string();
+        assert!(e.contains("more than 100000 bins"), "{e}");
+    }
 }

@@ -359,7 +359,8 @@ fn the_12dof_car_with_stops_run_linear_is_the_built_in_model_bit_for_bit() {
 #[test]
 fn every_built_in_model_with_idle_nonlinear_elements_rides_as_its_linear_model() {
     // Every built-in model with lift-off tyres and stops 0.3 m away (full-car-8dof-kumar with
-    // its dampers' two rates set equal, to their mean) over a 5 mm bump: nothing leaves its
+    // its own lift-off tyres and 60/80 mm stops, its dampers' two rates set equal, to their mean)
+    // over a 5 mm bump: nothing leaves its
     // linear range, so the nonlinear solver's run (the dense first-order-hold recursion) is the
     // linear ride's (the modal recursion, accepted when it reproduces the dense matrices to
     // 1e-10) to that tolerance of each output's peak: the two exact linear recursions' own
