@@ -163,6 +163,8 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         html.len() / 1000,
         started.elapsed().as_secs_f64()
     )?;
-    outln!("More: ridelab models | modes <vehicle> | road iri|psd <profile> | comfort <file.csv> | response")?;
+    outln!(
+        "More: ridelab models | modes <vehicle> | road iri|psd|localized <profile> | comfort <file.csv> | response"
+    )?;
     Ok(())
 }

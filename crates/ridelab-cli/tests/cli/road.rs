@@ -130,6 +130,51 @@ fn road_localized_lists_the_stretches_above_the_threshold_and_writes_the_series(
             .collect();
         assert!((inside.iter().cloned().fold(0.0, f64::max) - peak).abs() < 1e-9, "{f}");
     }
+    // Each feature is exactly one maximal run of the series' rows above the threshold.
+    let mut runs: Vec<(f64, f64)> = Vec::new();
+    for (k, r) in rows.iter().enumerate() {
+        if r[3] > threshold {
+            match runs.last_mut() {
+                Some(run) if k > 0 && rows[k - 1][3] > threshold => run.1 = r[0],
+                _ => runs.push((r[0], r[0])),
+            }
+        }
+    }
+    let listed_runs: Vec<(f64, f64)> = features
+        .iter()
+        .map(|f| (f["start_m"].as_f64().unwrap(), f["end_m"].as_f64().unwrap()))
+        .collect();
+    // (serde_json's default parser may be an ulp off; the CSV reads exactly.)
+    assert_eq!(listed_runs.len(), runs.len());
+    for (a, b) in listed_runs.iter().zip(&runs) {
+        assert!(
+            (a.0 - b.0).abs() < 1e-9 && (a.1 - b.1).abs() < 1e-9,
+            "{a:?} against the series' {b:?}"
+        );
+    }
+    // A minimum length drops the short ones and says how many.
+    let long = ridelab(&["road", "localized", survey])
+        .opt("--threshold", "600in/mi")
+        .opt("--min-length", "1")
+        .format_json();
+    let kept = runs.iter().filter(|(a, b)| b - a + 0.1 >= 1.0 - 1e-9).count();
+    assert_eq!(long["features"].as_array().unwrap().len(), kept);
+    assert_eq!(long["dropped_short"].as_u64().unwrap() as usize, runs.len() - kept);
+    let text = ridelab(&["road", "localized", survey])
+        .opt("--threshold", "600in/mi")
+        .opt("--min-length", "1")
+        .ok()
+        .stdout;
+    let note = format!("{} feature(s) shorter than 1.00000 m not listed", runs.len() - kept);
+    assert!(text.contains(&note), "{text}");
+    ridelab(&["road", "localized", survey])
+        .opt("--threshold", "2")
+        .opt("--histogram", "0")
+        .fails(2, &["--histogram: histogram bin width 0 m/km must be > 0"]);
+    ridelab(&["road", "localized", survey])
+        .opt("--threshold", "2")
+        .opt("--min-length", "-1")
+        .fails(2, &["--min-length: minimum feature length -1 m"]);
     let table = ridelab(&["road", "localized", survey])
         .opt("--threshold", "600in/mi")
         .ok()
