@@ -20,6 +20,27 @@ fn quarter() -> ModelDoc {
     ModelDoc::parse(QUARTER_CAR, ridelab::error::Origin::Text).unwrap()
 }
 
+/// The sweep of `grid` × `speeds_kmh` on one road, point contact, base parameters, 1 ms.
+fn sweep_on(
+    doc: &ModelDoc,
+    grid: &[ParamRange],
+    speeds_kmh: &[f64],
+    road: &ridelab::road::Profile,
+) -> Vec<ridelab::study::sweep::SweepRun> {
+    let set = |_: f64| SetChoice::Base;
+    let road_for = |_: &ridelab::vehicle::Vehicle, _: f64| Ok(road.clone());
+    let plan = SweepPlan {
+        doc,
+        set: &set,
+        grid,
+        speeds_kmh,
+        contacts: &[Contact::Point],
+        road: &road_for,
+        dt_s: 1e-3,
+    };
+    run_sweep(&plan, &|| {}).unwrap()
+}
+
 /// The quarter car with a parameter `spare` that nothing uses: the point of the calibration
 /// test, which must report that the data cannot identify it.
 fn quarter_with_spare() -> ModelDoc {
@@ -37,18 +58,7 @@ fn a_sweep_point_equals_the_single_ride() {
     ];
     assert_eq!(grid[0].values, [10000.0, 15000.0, 20000.0]);
     let (road, _) = ridelab::road::synth::generate(&RoadSpec::class('C', 200.0, 0.05, 1, 4).unwrap()).unwrap();
-    let set = |_: f64| SetChoice::Base;
-    let road_for = |_: &ridelab::vehicle::Vehicle, _: f64| Ok(road.clone());
-    let plan = SweepPlan {
-        doc: &doc,
-        set: &set,
-        grid: &grid,
-        speeds_kmh: &[50.0, 80.0],
-        contacts: &[Contact::Point],
-        road: &road_for,
-        dt_s: 1e-3,
-    };
-    let runs = run_sweep(&plan, &|| {}).unwrap();
+    let runs = sweep_on(&doc, &grid, &[50.0, 80.0], &road);
     assert_eq!(runs.len(), 12);
     let table = sweep_table(&grid, &runs);
     assert_eq!(table.rows().unwrap(), 12);
@@ -106,18 +116,7 @@ fn a_sweep_of_a_stop_clearance_runs_the_nonlinear_model_and_names_its_results() 
         (0..2001).map(|i| if i >= 400 { 0.06 } else { 0.0 }).collect(),
     )
     .unwrap();
-    let set = |_: f64| SetChoice::Base;
-    let road_for = |_: &ridelab::vehicle::Vehicle, _: f64| Ok(road.clone());
-    let plan = SweepPlan {
-        doc: &doc,
-        set: &set,
-        grid: &grid,
-        speeds_kmh: &[40.0],
-        contacts: &[Contact::Point],
-        road: &road_for,
-        dt_s: 1e-3,
-    };
-    let runs = run_sweep(&plan, &|| {}).unwrap();
+    let runs = sweep_on(&doc, &grid, &[40.0], &road);
     let peaks: Vec<f64> = runs
         .iter()
         .map(|r| pick(&r.metrics, "suspension.compression_stop.peak_force_n").unwrap())
