@@ -81,7 +81,7 @@ pub fn block_exponential(a: &DMatrix<f64>, b: &DMatrix<f64>, len_s: f64) -> Hold
 
 /// `(φ₁(z), φ₂(z))` (module docs): the Taylor series inside the unit circle, where the closed
 /// forms lose digits to cancellation, the closed forms outside.
-fn phi_functions(z: Complex64) -> (Complex64, Complex64) {
+pub(crate) fn phi_functions(z: Complex64) -> (Complex64, Complex64) {
     if z.norm() < 1.0 {
         // Σ zᵏ/(k+1)! and Σ zᵏ/(k+2)!, 22 terms: the remainder is below |z|²²/23! < 4e-23.
         let (mut p1, mut p2) = (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0));
@@ -101,17 +101,17 @@ fn phi_functions(z: Complex64) -> (Complex64, Complex64) {
 #[derive(Debug, Clone)]
 pub struct ModalHold {
     /// The kept eigenvalues (one of each conjugate pair, every real one).
-    lambda: Vec<Complex64>,
+    pub(crate) lambda: Vec<Complex64>,
     /// Real and imaginary parts of the kept eigenvectors, each column times its fold (2 for a
     /// pair, 1 for a real mode): states × kept.
-    v_re: DMatrix<f64>,
-    v_im: DMatrix<f64>,
+    pub(crate) v_re: DMatrix<f64>,
+    pub(crate) v_im: DMatrix<f64>,
     /// The kept rows of `V⁻¹`: kept × states.
-    vinv_re: DMatrix<f64>,
-    vinv_im: DMatrix<f64>,
+    pub(crate) vinv_re: DMatrix<f64>,
+    pub(crate) vinv_im: DMatrix<f64>,
     /// The kept rows of `V⁻¹B`: kept × inputs.
-    w_re: DMatrix<f64>,
-    w_im: DMatrix<f64>,
+    pub(crate) w_re: DMatrix<f64>,
+    pub(crate) w_im: DMatrix<f64>,
 }
 
 impl ModalHold {

@@ -12,7 +12,9 @@
 //! recursion, so a model whose laws stay linear gives the linear outputs.
 
 use super::result::{ContactResult, DamperResult, StopResult};
-use crate::dynamics::nonlinear::{Law, NonlinearSink, Origin, Role, RunStats, Solver, StopSide, from_vehicle};
+use crate::dynamics::nonlinear::{
+    GridPoint, Law, NonlinearSink, Origin, Role, RunStats, Solver, StateMap, StopSide, from_vehicle,
+};
 use crate::dynamics::{FnInput, OutputSink, StateSpace};
 use crate::error::Error;
 use crate::vehicle::model::Quantity;
@@ -75,15 +77,27 @@ where
         .zip(&origins)
         .map(|(el, o)| {
             (o.role == Role::Damper).then(|| Rate {
-                per_state: ss.a.tr_mul(&el.deflection_per_state),
                 per_input: ss.b0.tr_mul(&el.deflection_per_state),
                 per_input_rate: el.deflection_per_input.clone(),
                 held_n_s_m: el.held.damping_n_s_m,
             })
         })
         .collect();
+    // The rows of the state the outputs read: `C`, then each damper's `(DA)` row.
+    let damper_rows: Vec<DVector<f64>> = elements
+        .iter()
+        .zip(&origins)
+        .filter(|(_, o)| o.role == Role::Damper)
+        .map(|(el, _)| ss.a.tr_mul(&el.deflection_per_state))
+        .collect();
+    let mut state_rows = DMatrix::zeros(ny + damper_rows.len(), ss.n_states());
+    state_rows.rows_mut(0, ny).copy_from(&ss.c);
+    for (r, row) in damper_rows.iter().enumerate() {
+        state_rows.set_row(ny + r, &row.transpose());
+    }
     let laws: Vec<Law> = elements.iter().map(|e| e.law.clone()).collect();
     let solver = Solver::new(ss, elements, dt_s)?;
+    let state_map = solver.state_map(state_rows);
     let front = vehicle.wheels.iter().map(|w| w.x_m).fold(f64::NEG_INFINITY, f64::max);
     let offsets: Vec<f64> = vehicle.wheels.iter().map(|w| front - w.x_m).collect();
     let n_steps = (duration_s / dt_s).ceil() as usize + 1;
@@ -110,6 +124,8 @@ where
         udot: vec![0.0; nu],
         last: None,
         y: DVector::zeros(ny),
+        read: vec![0.0; state_map.rows()],
+        state_map,
         force_range_n: vec![(f64::NEG_INFINITY, f64::INFINITY); rates.len()],
         stop_sides: origins
             .iter()
@@ -140,7 +156,6 @@ where
 
 /// The deflection rate of a damper law, `δ̇ = (DA)s + (DB₀)u + E u̇`, and its held damping.
 struct Rate {
-    per_state: DVector<f64>,
     per_input: DVector<f64>,
     per_input_rate: DVector<f64>,
     held_n_s_m: f64,
@@ -161,6 +176,9 @@ struct Outputs<'a, F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> {
     /// The step of the last call to `record`.
     last: Option<usize>,
     y: DVector<f64>,
+    /// `C` and the dampers' `(DA)` rows, and what they read at the current point.
+    state_map: StateMap,
+    read: Vec<f64>,
     rates: Vec<Option<Rate>>,
     force_range_n: Vec<(f64, f64)>,
     /// The side of every solver element that is a stop whose force is kept.
@@ -191,12 +209,14 @@ impl<F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> Outputs<'_, F, S> {
 }
 
 impl<F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> NonlinearSink for Outputs<'_, F, S> {
-    fn record(&mut self, k: usize, state: &[f64], deviation_n: &[f64]) {
+    fn record(&mut self, k: usize, at: &GridPoint<'_>) {
         self.road_around(k);
-        let state = DVectorView::from_slice(state, state.len());
+        let deviation_n = at.deviation_n;
+        at.apply(&self.state_map, &mut self.read);
+        let ny = self.y.len();
+        self.y.copy_from_slice(&self.read[..ny]);
         let u = DVectorView::from_slice(&self.u, self.u.len());
         let udot = DVectorView::from_slice(&self.udot, self.udot.len());
-        self.y.gemv(1.0, &self.ss.c, &state, 0.0);
         self.y.gemv(1.0, &self.ss.d0, &u, 1.0);
         self.y.gemv(1.0, &self.ss.d1, &udot, 1.0);
         self.y.gemv(
@@ -206,10 +226,12 @@ impl<F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> NonlinearSink for Outputs
             1.0,
         );
         self.sink.record(k, self.y.as_slice());
+        let mut damper = ny;
         for (j, (rate, range)) in self.rates.iter().zip(&mut self.force_range_n).enumerate() {
             let f = match rate {
                 Some(r) => {
-                    let v = r.per_state.dot(&state) + r.per_input.dot(&u) + r.per_input_rate.dot(&udot);
+                    let v = self.read[damper] + r.per_input.dot(&u) + r.per_input_rate.dot(&udot);
+                    damper += 1;
                     r.held_n_s_m * v + deviation_n[j]
                 }
                 None => deviation_n[j],

@@ -97,6 +97,9 @@ use super::statespace::StateSpace;
 use crate::error::Error;
 use crate::vehicle::{Assembly, Lower, Vehicle};
 use nalgebra::{DMatrix, DVector, Dyn, LU};
+use num_complex::Complex64;
+
+mod modal;
 
 /// Newton iterations of the corrector stop when the update is below this, relative to the
 /// largest term of the element laws.
@@ -106,7 +109,7 @@ pub const EVENT_TOLERANCE_S: f64 = 1e-12;
 /// Events located in one step beyond this many are not located: the regimes are taken from the
 /// step's end and the step is counted in [`RunStats::unresolved_steps`] (a chattering contact).
 pub const MAX_EVENTS_PER_STEP: usize = 16;
-const MAX_CORRECTOR_ITERATIONS: usize = 20;
+pub(crate) const MAX_CORRECTOR_ITERATIONS: usize = 20;
 
 /// The side on which a stop acts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -475,7 +478,85 @@ pub struct RunStats {
 /// Receives the state and the elements' deviation forces `Δf` (N) at every grid point.
 pub trait NonlinearSink {
     /// Called once per step `k`, in order.
-    fn record(&mut self, k: usize, state: &[f64], deviation_n: &[f64]);
+    fn record(&mut self, k: usize, at: &GridPoint<'_>);
+}
+
+/// The solution at one grid point, in the coordinates the solver holds it in: the physical state
+/// (the dense reference) or the kept modes' coordinates `ζ` with `s = Re(V_fold ζ)`
+/// (`nonlinear/modal.rs`). Read it through [`GridPoint::state_into`] or, without forming the
+/// state, through a [`StateMap`] built by the same solver.
+#[derive(Debug, Clone, Copy)]
+pub struct GridPoint<'a> {
+    state: StateRepr<'a>,
+    /// The elements' deviation forces `Δf`, N.
+    pub deviation_n: &'a [f64],
+}
+
+#[derive(Debug, Clone, Copy)]
+enum StateRepr<'a> {
+    Physical(&'a [f64]),
+    /// `ζ` (kept modes) and `V_fold` (row-major, states × kept modes).
+    Modal {
+        z: &'a [Complex64],
+        v: &'a [Complex64],
+    },
+}
+
+impl GridPoint<'_> {
+    /// Writes the physical state into `out` (one entry per state).
+    pub fn state_into(&self, out: &mut [f64]) {
+        match self.state {
+            StateRepr::Physical(s) => out.copy_from_slice(s),
+            StateRepr::Modal { z, v } => {
+                let nk = z.len();
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o = modal::re_dot(&v[i * nk..(i + 1) * nk], z);
+                }
+            }
+        }
+    }
+
+    /// `out = M s` for the map `m` (one entry per row of `M`).
+    pub fn apply(&self, m: &StateMap, out: &mut [f64]) {
+        match (self.state, &m.modal) {
+            (StateRepr::Modal { z, .. }, Some(mm)) if mm.len() == m.physical.nrows() * z.len() => {
+                let nk = z.len();
+                for (r, o) in out.iter_mut().enumerate() {
+                    *o = modal::re_dot(&mm[r * nk..(r + 1) * nk], z);
+                }
+            }
+            (StateRepr::Physical(s), _) => {
+                for (r, o) in out.iter_mut().enumerate() {
+                    *o = m.physical.row(r).iter().zip(s).map(|(a, b)| a * b).sum();
+                }
+            }
+            (StateRepr::Modal { .. }, _) => {
+                let mut s = vec![0.0; m.physical.ncols()];
+                self.state_into(&mut s);
+                GridPoint {
+                    state: StateRepr::Physical(&s),
+                    deviation_n: self.deviation_n,
+                }
+                .apply(m, out);
+            }
+        }
+    }
+}
+
+/// A linear map of the state, `M` (rows × states), with its modal form `M V_fold` when the
+/// solver that built it ([`Solver::state_map`]) runs in modal coordinates.
+#[derive(Debug, Clone)]
+pub struct StateMap {
+    physical: DMatrix<f64>,
+    /// Row-major rows × kept modes.
+    modal: Option<Vec<Complex64>>,
+}
+
+impl StateMap {
+    /// Number of rows.
+    pub fn rows(&self) -> usize {
+        self.physical.nrows()
+    }
 }
 
 /// Keeps every state and deviation force (`states[step][state]`, `deviation_n[step][element]`).
@@ -488,9 +569,18 @@ pub struct Trajectory {
 }
 
 impl NonlinearSink for Trajectory {
-    fn record(&mut self, _k: usize, state: &[f64], deviation_n: &[f64]) {
-        self.states.push(state.to_vec());
-        self.deviation_n.push(deviation_n.to_vec());
+    fn record(&mut self, _k: usize, at: &GridPoint<'_>) {
+        let n = self.states.first().map_or(0, Vec::len);
+        let mut s = vec![0.0; n];
+        if n == 0 {
+            s = match at.state {
+                StateRepr::Physical(x) => vec![0.0; x.len()],
+                StateRepr::Modal { z, v } => vec![0.0; v.len() / z.len().max(1)],
+            };
+        }
+        at.state_into(&mut s);
+        self.states.push(s);
+        self.deviation_n.push(at.deviation_n.to_vec());
     }
 }
 
@@ -569,6 +659,9 @@ pub struct Solver {
     /// The sub-steps' matrices in modal form, when accepted.
     modal: Option<ModalHold>,
     full: StepMatrices,
+    /// The same solver in modal coordinates (`nonlinear/modal.rs`), when the modal form was
+    /// accepted: what [`Solver::run`] runs. The dense one is the reference.
+    fast: Option<modal::Engine>,
 }
 
 impl Solver {
@@ -669,6 +762,7 @@ impl Solver {
                 p: DMatrix::zeros(0, 0),
                 q: DMatrix::zeros(0, 0),
             },
+            fast: None,
         };
         // The full step from the block exponential, once.
         let mut full = solver.step_matrices(hold::block_exponential(&ss.a, &solver.inputs, dt_s), dt_s);
@@ -678,7 +772,30 @@ impl Solver {
         full.g0u = lin.gamma0;
         full.g1u = lin.gamma1;
         solver.full = full;
+        solver.fast = solver.modal.as_ref().map(|m| modal::Engine::new(&solver, m, ss));
         Ok(solver)
+    }
+
+    /// The same solver without its modal coordinates: every step with the dense matrices (and
+    /// the sub-steps' from the modal hold integrals when accepted), the reference the modal
+    /// solver is tested against.
+    pub fn reference(&self) -> Solver {
+        Solver {
+            fast: None,
+            ..self.clone()
+        }
+    }
+
+    /// True when [`Solver::run`] runs in modal coordinates.
+    pub fn is_modal(&self) -> bool {
+        self.fast.is_some()
+    }
+
+    /// The map `m` (rows × states) of the state, with its modal form when this solver runs in
+    /// modal coordinates, for [`GridPoint::apply`].
+    pub fn state_map(&self, m: DMatrix<f64>) -> StateMap {
+        let modal = self.fast.as_ref().map(|f| f.modal_rows(&m));
+        StateMap { physical: m, modal }
     }
 
     /// The step, s.
@@ -771,7 +888,7 @@ impl Solver {
     }
 
     /// `Δf` of the frozen regimes at `(e, v)`.
-    fn law(&self, regimes: &[usize], e: &DVector<f64>, v: &DVector<f64>, f: &mut DVector<f64>) {
+    fn law(&self, regimes: &[usize], e: &[f64], v: &[f64], f: &mut [f64]) {
         for (j, &r) in regimes.iter().enumerate() {
             let (al, be, ga) = self.deviation[j][r];
             f[j] = if (al, be, ga) == (0.0, 0.0, 0.0) {
@@ -847,7 +964,7 @@ impl Solver {
             work.e.gemv(1.0, &m.p, f, 1.0);
             work.v.copy_from(&work.v0);
             work.v.gemv(1.0, &m.q, f, 1.0);
-            self.law(regimes, &work.e, &work.v, &mut work.law);
+            self.law(regimes, work.e.as_slice(), work.v.as_slice(), work.law.as_mut_slice());
             let mut scale = f.amax();
             for (j, &r) in regimes.iter().enumerate() {
                 let (al, be, ga) = self.deviation[j][r];
@@ -885,10 +1002,17 @@ impl Solver {
     /// that crossed into a regime with the same law are relabelled in `regimes`.
     fn flagged(&self, regimes: &mut [usize], end: &End) -> Vec<usize> {
         let mut out = Vec::new();
+        self.flagged_into(regimes, end.e.as_slice(), end.v.as_slice(), &mut out);
+        out
+    }
+
+    /// [`Self::flagged`] at deflections `e` and rates `v`, into `out`.
+    fn flagged_into(&self, regimes: &mut [usize], e: &[f64], v: &[f64], out: &mut Vec<usize>) {
+        out.clear();
         for (j, el) in self.elements.iter().enumerate() {
-            let d = el.static_deflection_m + end.e[j];
-            if el.law.margin(regimes[j], d, end.v[j]) < 0.0 {
-                let r = el.law.classify(d, end.v[j]);
+            let d = el.static_deflection_m + e[j];
+            if el.law.margin(regimes[j], d, v[j]) < 0.0 {
+                let r = el.law.classify(d, v[j]);
                 if self.deviation[j][r] == self.deviation[j][regimes[j]] {
                     regimes[j] = r;
                 } else {
@@ -896,7 +1020,6 @@ impl Solver {
                 }
             }
         }
-        out
     }
 
     /// Runs from state `s0` over the input, feeding each grid point's state and `Δf` to `sink`.
@@ -907,6 +1030,9 @@ impl Solver {
         input: &mut I,
         sink: &mut S,
     ) -> Result<RunStats, Error> {
+        if let Some(fast) = &self.fast {
+            return fast.run(self, s0, input, sink);
+        }
         let mut stats = RunStats::default();
         let n = input.n_steps();
         let (ns, nu, ne) = (self.a.nrows(), self.b0.ncols(), self.elements.len());
@@ -940,8 +1066,14 @@ impl Solver {
             })
             .collect();
         let mut f = DVector::zeros(ne);
-        self.law(&regimes, &e, &v, &mut f);
-        sink.record(0, s.as_slice(), f.as_slice());
+        self.law(&regimes, e.as_slice(), v.as_slice(), f.as_mut_slice());
+        sink.record(
+            0,
+            &GridPoint {
+                state: StateRepr::Physical(s.as_slice()),
+                deviation_n: f.as_slice(),
+            },
+        );
         let mut end = End {
             s: DVector::zeros(ns),
             f: DVector::zeros(ne),
@@ -960,24 +1092,8 @@ impl Solver {
                 // The deflection is the one the last step ended on; its rate takes the new slope.
                 e.copy_from(&end.e);
                 self.deflection_rate(&s, &u_a, &udot, &mut v);
-                for (j, el) in self.elements.iter().enumerate() {
-                    let d = el.static_deflection_m + e[j];
-                    if el.law.margin(regimes[j], d, v[j]) < 0.0 {
-                        let r = el.law.classify(d, v[j]);
-                        if self.deviation[j][r] != self.deviation[j][regimes[j]] {
-                            stats.events.push(Event {
-                                time_s: k as f64 * h,
-                                element: j,
-                                from: regimes[j],
-                                to: r,
-                                deflection_m: d,
-                                rate_m_s: v[j],
-                            });
-                        }
-                        regimes[j] = r;
-                    }
-                }
-                self.law(&regimes, &e, &v, &mut f);
+                self.grid_point_switches(k as f64 * h, &mut regimes, e.as_slice(), v.as_slice(), &mut stats);
+                self.law(&regimes, e.as_slice(), v.as_slice(), f.as_mut_slice());
             }
             self.step(
                 k,
@@ -993,7 +1109,13 @@ impl Solver {
             )?;
             s.copy_from(&end.s);
             f.copy_from(&end.f);
-            sink.record(k + 1, s.as_slice(), f.as_slice());
+            sink.record(
+                k + 1,
+                &GridPoint {
+                    state: StateRepr::Physical(s.as_slice()),
+                    deviation_n: f.as_slice(),
+                },
+            );
             std::mem::swap(&mut u_a, &mut u_b);
         }
         Ok(stats)
@@ -1031,7 +1153,7 @@ impl Solver {
                     let el = &self.elements[j];
                     regimes[j] = el.law.classify(el.static_deflection_m + end.e[j], end.v[j]);
                 }
-                self.law(regimes, &end.e, &end.v, &mut end.f);
+                self.law(regimes, end.e.as_slice(), end.v.as_slice(), end.f.as_mut_slice());
                 stats.unresolved_steps += 1;
                 break;
             }
@@ -1076,7 +1198,7 @@ impl Solver {
             t += tau;
             s = at.s;
             u = u_tau;
-            self.law(regimes, &at.e, &at.v, &mut f);
+            self.law(regimes, at.e.as_slice(), at.v.as_slice(), f.as_mut_slice());
             // The remainder of the step.
             if h - t <= 1e-3 * EVENT_TOLERANCE_S {
                 end.s.copy_from(&s);
@@ -1097,17 +1219,46 @@ impl Solver {
         Ok(())
     }
 
+    /// At a grid point the input's slope changes, so a rate-dependent regime may jump: every
+    /// element whose margin is spent at deflections `e` and rates `v` (the new slope's) takes the
+    /// regime it is in, an event when the law changes.
+    fn grid_point_switches(&self, time_s: f64, regimes: &mut [usize], e: &[f64], v: &[f64], stats: &mut RunStats) {
+        for (j, el) in self.elements.iter().enumerate() {
+            let d = el.static_deflection_m + e[j];
+            if el.law.margin(regimes[j], d, v[j]) < 0.0 {
+                let r = el.law.classify(d, v[j]);
+                if self.deviation[j][r] != self.deviation[j][regimes[j]] {
+                    stats.events.push(Event {
+                        time_s,
+                        element: j,
+                        from: regimes[j],
+                        to: r,
+                        deflection_m: d,
+                        rate_m_s: v[j],
+                    });
+                }
+                regimes[j] = r;
+            }
+        }
+    }
+
     fn switch(&self, j: usize, regimes: &mut [usize], at: &End, time_s: f64, stats: &mut RunStats) {
+        self.switch_at(j, regimes, at.e[j], at.v[j], time_s, stats);
+    }
+
+    /// Element `j` crosses into the neighbouring regime at deflection `e` (from static
+    /// equilibrium) and rate `v`: an event.
+    fn switch_at(&self, j: usize, regimes: &mut [usize], e: f64, v: f64, time_s: f64, stats: &mut RunStats) {
         let el = &self.elements[j];
-        let d = el.static_deflection_m + at.e[j];
-        let to = el.law.across(regimes[j], d, at.v[j]);
+        let d = el.static_deflection_m + e;
+        let to = el.law.across(regimes[j], d, v);
         stats.events.push(Event {
             time_s,
             element: j,
             from: regimes[j],
             to,
             deflection_m: d,
-            rate_m_s: at.v[j],
+            rate_m_s: v,
         });
         regimes[j] = to;
     }
@@ -1131,7 +1282,7 @@ impl Solver {
         let sd_a = self.rate(s, u, udot, f);
         let sd_b = self.rate(&end.s, &u_end, udot, &end.f);
         // Δf is linear over the sub-step, so s̈ = A ṡ + B₀ u̇ + G (Δf_b − Δf_a)/L and δ̈ = D s̈.
-        let (ne, nf) = (f.len(), flagged.len());
+        let ne = f.len();
         let (mut e_a, mut v_a) = (DVector::zeros(ne), DVector::zeros(ne));
         self.project(s, u, udot, &mut e_a, &mut v_a);
         let acc = |sd: &DVector<f64>| {
@@ -1148,6 +1299,15 @@ impl Solver {
                 [d0 + e_a[j], v_a[j], d0 + end.e[j], end.v[j], acc_a[j], acc_b[j]]
             })
             .collect();
+        self.first_crossing(flagged, regimes, len, &ends)
+    }
+
+    /// The first time in `[0, len]` at which a flagged element's margin reaches zero, on the cubic
+    /// Hermite interpolant through `ends[i] = (δ_a, δ̇_a, δ_b, δ̇_b, δ̈_a, δ̈_b)` of `flagged[i]`;
+    /// Illinois to [`EVENT_TOLERANCE_S`]. Returns the end of the final bracket on which the margin
+    /// is ≤ 0.
+    fn first_crossing(&self, flagged: &[usize], regimes: &[usize], len: f64, ends: &[[f64; 6]]) -> f64 {
+        let nf = flagged.len();
         let margin = |tau: f64| -> f64 {
             let th = tau / len;
             let (t2, t3) = (th * th, th * th * th);
@@ -1792,12 +1952,23 @@ mod tests {
             })
             .collect();
         let solver = Solver::new(&ss, elements, dt).unwrap();
-        let (traj, stats) = run(&solver, &[0.0; 4], n, |k| road[k]);
+        assert!(solver.is_modal());
+        // The dense reference bit for bit, the modal solver (what runs) to 1e-12.
+        let (traj, stats) = run(&solver.reference(), &[0.0; 4], n, |k| road[k]);
+        let (modal, modal_stats) = run(&solver, &[0.0; 4], n, |k| road[k]);
+        for stats in [&stats, &modal_stats] {
+            assert!(
+                stats.events.is_empty() && stats.active_steps == 0 && stats.sub_steps == 0,
+                "{stats:?}"
+            );
+        }
         assert!(
-            stats.events.is_empty() && stats.active_steps == 0 && stats.sub_steps == 0,
-            "{stats:?}"
+            traj.deviation_n
+                .iter()
+                .chain(&modal.deviation_n)
+                .flatten()
+                .all(|f| *f == 0.0)
         );
-        assert!(traj.deviation_n.iter().flatten().all(|f| *f == 0.0));
         let lin = Discretisation::first_order_hold(&ss, dt);
         let mut s = DVector::zeros(4);
         let mut next = DVector::zeros(4);
@@ -1808,29 +1979,32 @@ mod tests {
             next.gemv(1.0, &lin.gamma1, &DVector::from_element(1, road[k + 1]), 1.0);
             std::mem::swap(&mut s, &mut next);
         }
-        let rec = Recursion::new(&ss, dt, Method::Dense).unwrap();
-        let mut out = Recorder::default();
-        rec.run(
-            &mut WheelSeries {
-                elevations_m: std::slice::from_ref(&road),
-            },
-            &mut out,
-        );
-        let scale = out.values.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
-        let worst = (0..n)
-            .flat_map(|k| (0..4).map(move |i| (k, i)))
-            .map(|(k, i)| (traj.states[k][i] - out.values[i][k]).abs())
-            .fold(0.0f64, f64::max);
-        eprintln!(
-            "linear: largest difference from simulate::Recursion {:.1e} relative",
-            worst / scale
-        );
-        assert!(worst <= 1e-12 * scale);
+        // Each against the linear recursion of its own kind (a linear ride runs the modal one).
+        for (name, traj, method) in [("dense", &traj, Method::Dense), ("modal", &modal, Method::Modal)] {
+            let rec = Recursion::new(&ss, dt, method).unwrap();
+            let mut out = Recorder::default();
+            rec.run(
+                &mut WheelSeries {
+                    elevations_m: std::slice::from_ref(&road),
+                },
+                &mut out,
+            );
+            let scale = out.values.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
+            let worst = (0..n)
+                .flat_map(|k| (0..4).map(move |i| (k, i)))
+                .map(|(k, i)| (traj.states[k][i] - out.values[i][k]).abs())
+                .fold(0.0f64, f64::max);
+            eprintln!(
+                "linear, {name} solver: largest difference from simulate::Recursion {:.1e} relative",
+                worst / scale
+            );
+            assert!(worst <= 1e-12 * scale, "{name}");
+        }
     }
 
     /// The shared test quarter car with `edit` applied (pattern, replacement), resolved.
     fn vehicle_quarter_car(edits: &[(&str, &str)]) -> Vehicle {
-        let mut text = include_str!("../../tests/data/quarter-car.toml").to_string();
+        let mut text = include_str!("../../../tests/data/quarter-car.toml").to_string();
         for (from, to) in edits {
             assert_eq!(text.matches(from).count(), 1, "{from}");
             text = text.replacen(from, to, 1);
@@ -1994,6 +2168,65 @@ mod tests {
             fast_stats.sub_steps
         );
         assert!(worst <= 1e-10 * scale, "{worst:e} of {scale:e}");
+    }
+
+    #[test]
+    fn the_modal_solver_runs_as_the_dense_reference() {
+        // The quarter car over a 10 cm step down and back up and then 4 cm waves of 37 ms:
+        // lift-off, landing, stop contacts and damper switches. The modal solver (what rides run)
+        // against the dense one, event by event and state by state.
+        let (ss, elements) = quarter_car();
+        let solver = Solver::new(&ss, elements, 1e-3).unwrap();
+        assert!(solver.is_modal());
+        let road = |k: usize| match k {
+            100..400 => -0.1,
+            500..1900 => 0.04 * (2.0 * std::f64::consts::PI * k as f64 / 37.0).sin(),
+            _ => 0.0,
+        };
+        let (fast, fast_stats) = run(&solver, &[0.0; 4], 2000, road);
+        let (slow, slow_stats) = run(&solver.reference(), &[0.0; 4], 2000, road);
+        assert!(fast_stats.events.len() > 60, "{} events", fast_stats.events.len());
+        assert_eq!(fast_stats.events.len(), slow_stats.events.len());
+        assert_eq!(
+            (
+                fast_stats.active_steps,
+                fast_stats.sub_steps,
+                fast_stats.unresolved_steps
+            ),
+            (
+                slow_stats.active_steps,
+                slow_stats.sub_steps,
+                slow_stats.unresolved_steps
+            )
+        );
+        let mut worst_event_s = 0.0f64;
+        for (a, b) in fast_stats.events.iter().zip(&slow_stats.events) {
+            assert_eq!((a.element, a.from, a.to), (b.element, b.from, b.to));
+            worst_event_s = worst_event_s.max((a.time_s - b.time_s).abs());
+        }
+        let scale = slow.states.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+        let worst = fast
+            .states
+            .iter()
+            .flatten()
+            .zip(slow.states.iter().flatten())
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        let force_scale = slow.deviation_n.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+        let worst_force = fast
+            .deviation_n
+            .iter()
+            .flatten()
+            .zip(slow.deviation_n.iter().flatten())
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        eprintln!(
+            "modal against dense ({} events): events {worst_event_s:.1e} s apart at most, states {:.1e}, forces {:.1e} relative",
+            fast_stats.events.len(),
+            worst / scale,
+            worst_force / force_scale
+        );
+        assert!(worst_event_s < 1e-11, "{worst_event_s:e} s");
+        assert!(worst <= 1e-9 * scale, "{worst:e} of {scale:e}");
+        assert!(worst_force <= 1e-9 * force_scale, "{worst_force:e} of {force_scale:e}");
     }
 
     #[test]
