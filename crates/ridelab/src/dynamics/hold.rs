@@ -79,21 +79,36 @@ pub fn block_exponential(a: &DMatrix<f64>, b: &DMatrix<f64>, len_s: f64) -> Hold
     }
 }
 
-/// `(φ₁(z), φ₂(z))` (module docs): the Taylor series inside the unit circle, where the closed
-/// forms lose digits to cancellation, the closed forms outside.
+/// `(φ₁(z), φ₂(z))` (module docs), from [`exp_and_phi_functions`].
 pub(crate) fn phi_functions(z: Complex64) -> (Complex64, Complex64) {
-    if z.norm() < 1.0 {
-        // Σ zᵏ/(k+1)! and Σ zᵏ/(k+2)!, 22 terms: the remainder is below |z|²²/23! < 4e-23.
-        let (mut p1, mut p2) = (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0));
-        for k in (0..22).rev() {
-            p1 = Complex64::new(1.0, 0.0) + p1 * z / (k as f64 + 2.0);
-            p2 = Complex64::new(1.0, 0.0) + p2 * z / (k as f64 + 3.0);
+    let (_, f1, f2) = exp_and_phi_functions(z);
+    (f1, f2)
+}
+
+/// `(e^z, φ₁(z), φ₂(z))`. Inside the unit circle, where the closed forms lose digits to
+/// cancellation, the Taylor series of `φ₂ = Σ zᵏ/(k+2)!` (Horner) with as many terms as `|z|`
+/// needs for a remainder below `1e-17·φ₂(0)`, and from it `φ₁ = 1 + zφ₂` and `e^z = 1 + zφ₁`
+/// (no cancellation: the added terms are smaller than 1); outside, the closed forms.
+pub(crate) fn exp_and_phi_functions(z: Complex64) -> (Complex64, Complex64, Complex64) {
+    let r = z.norm();
+    if r < 1.0 {
+        // The smallest K with |z|^K/(K+2)! < 1e-17/2: at most 17 for |z| < 1.
+        let (mut terms, mut bound) = (0usize, 0.5);
+        while bound >= 0.5e-17 && terms < 22 {
+            terms += 1;
+            bound *= r / (terms + 2) as f64;
         }
-        (p1, p2 / 2.0)
+        let mut p = Complex64::new(1.0, 0.0);
+        for k in (1..=terms).rev() {
+            p = Complex64::new(1.0, 0.0) + p * z * (1.0 / (k + 2) as f64);
+        }
+        let f2 = p * 0.5;
+        let f1 = Complex64::new(1.0, 0.0) + z * f2;
+        (Complex64::new(1.0, 0.0) + z * f1, f1, f2)
     } else {
         let e = z.exp();
         let p1 = (e - 1.0) / z;
-        (p1, (p1 - 1.0) / z)
+        (e, p1, (p1 - 1.0) / z)
     }
 }
 
@@ -202,6 +217,20 @@ mod tests {
         let (f1, f2) = phi_functions(z);
         assert!((f1 - (1.0 + z / 2.0 + z * z / 6.0)).norm() < 1e-18);
         assert!((f2 - (0.5 + z / 6.0 + z * z / 24.0)).norm() < 1e-18);
+        // The series' exponential is libm's, and its φ-functions the closed forms where these
+        // keep their digits, over the whole disc.
+        for r in [1e-8, 1e-4, 1e-2, 0.1, 0.5, 0.99] {
+            for angle in [0.0f64, 0.9, 1.6, 2.4, 3.1, -2.0] {
+                let z = Complex64::from_polar(r, angle);
+                let (e, f1, f2) = exp_and_phi_functions(z);
+                assert!((e - z.exp()).norm() <= 4e-16 * z.exp().norm(), "{z}: {e} {}", z.exp());
+                if r >= 0.1 {
+                    let want1 = (z.exp() - 1.0) / z;
+                    assert!((f1 - want1).norm() < 1e-14, "{z}");
+                    assert!((f2 - (want1 - 1.0) / z).norm() < 1e-13, "{z}");
+                }
+            }
+        }
     }
 
     /// A damped two-mass chain (one complex pair and one overdamped pair) with two inputs.

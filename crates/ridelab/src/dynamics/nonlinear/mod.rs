@@ -519,11 +519,8 @@ impl GridPoint<'_> {
     /// `out = M s` for the map `m` (one entry per row of `M`).
     pub fn apply(&self, m: &StateMap, out: &mut [f64]) {
         match (self.state, &m.modal) {
-            (StateRepr::Modal { z, .. }, Some(mm)) if mm.len() == m.physical.nrows() * z.len() => {
-                let nk = z.len();
-                for (r, o) in out.iter_mut().enumerate() {
-                    *o = modal::re_dot(&mm[r * nk..(r + 1) * nk], z);
-                }
+            (StateRepr::Modal { z, .. }, Some((re, im))) if re.len() == m.physical.nrows() * z.len() => {
+                modal::apply_mode_major(re, im, z, out);
             }
             (StateRepr::Physical(s), _) => {
                 for (r, o) in out.iter_mut().enumerate() {
@@ -548,8 +545,8 @@ impl GridPoint<'_> {
 #[derive(Debug, Clone)]
 pub struct StateMap {
     physical: DMatrix<f64>,
-    /// Row-major rows × kept modes.
-    modal: Option<Vec<Complex64>>,
+    /// Real and imaginary parts, mode-major (`[mode * rows + row]`).
+    modal: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 impl StateMap {
@@ -794,7 +791,10 @@ impl Solver {
     /// The map `m` (rows × states) of the state, with its modal form when this solver runs in
     /// modal coordinates, for [`GridPoint::apply`].
     pub fn state_map(&self, m: DMatrix<f64>) -> StateMap {
-        let modal = self.fast.as_ref().map(|f| f.modal_rows(&m));
+        let modal = self
+            .fast
+            .as_ref()
+            .map(|f| modal::mode_major(&f.modal_rows(&m), m.nrows()));
         StateMap { physical: m, modal }
     }
 

@@ -49,13 +49,12 @@ use super::{
     CORRECTOR_TOLERANCE, EVENT_TOLERANCE_S, GridPoint, MAX_CORRECTOR_ITERATIONS, MAX_EVENTS_PER_STEP, NonlinearSink,
     RunStats, Solver, StateRepr,
 };
-use crate::dynamics::hold::{ModalHold, phi_functions};
+use crate::dynamics::hold::{ModalHold, exp_and_phi_functions};
 use crate::dynamics::simulate::InputSource;
 use crate::dynamics::statespace::StateSpace;
 use crate::error::Error;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64 as C;
-use std::collections::HashMap;
 
 /// `Re(Σ a_k z_k)`.
 #[inline(always)]
@@ -65,6 +64,34 @@ pub(super) fn re_dot(a: &[C], z: &[C]) -> f64 {
         acc += a.re * z.re - a.im * z.im;
     }
     acc
+}
+
+/// `out[r] = Σ_k Re(m[k, r] z_k)` for a mode-major map (`m_re[k * rows + r]`, `rows =
+/// out.len()`): one mode's contributions to every row add as a vector, each row its own sum.
+#[inline(always)]
+pub(super) fn apply_mode_major(m_re: &[f64], m_im: &[f64], z: &[C], out: &mut [f64]) {
+    let rows = out.len();
+    out.fill(0.0);
+    for (k, z) in z.iter().enumerate() {
+        let (a, b) = (&m_re[k * rows..(k + 1) * rows], &m_im[k * rows..(k + 1) * rows]);
+        for ((o, a), b) in out.iter_mut().zip(a).zip(b) {
+            *o += a * z.re - b * z.im;
+        }
+    }
+}
+
+/// Mode-major real and imaginary parts of a row-major `rows × modes` complex map.
+pub(super) fn mode_major(m: &[C], rows: usize) -> (Vec<f64>, Vec<f64>) {
+    let nk = m.len() / rows.max(1);
+    let mut re = vec![0.0; m.len()];
+    let mut im = vec![0.0; m.len()];
+    for r in 0..rows {
+        for k in 0..nk {
+            re[k * rows + r] = m[r * nk + k].re;
+            im[k * rows + r] = m[r * nk + k].im;
+        }
+    }
+    (re, im)
 }
 
 /// `Σ m[i, j] x[j]` of a row-major `rows × x.len()` matrix, row `i`.
@@ -83,6 +110,8 @@ fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
 
 /// A full step's inverse Jacobians kept, at most, per set of regimes.
 const JACOBIAN_CACHE: usize = 256;
+/// Modes whose step coefficients are formed on the stack.
+const MAX_MODES_ON_STACK: usize = 32;
 
 /// The step-length-dependent coefficients of one (sub-)step, for the elements active in it.
 #[derive(Debug, Clone)]
@@ -130,8 +159,12 @@ struct Work {
     e0: Vec<f64>,
     v0: Vec<f64>,
     rhs: Vec<f64>,
-    /// The full step's inverse Jacobian (row-major, active × active) per set of regimes.
-    full_inverse: HashMap<Vec<usize>, Vec<f64>>,
+    /// The full step's inverse Jacobian (row-major, active × active) per set of regimes, and
+    /// the entry used last.
+    full_inverse: Vec<(Vec<usize>, Vec<f64>)>,
+    last_inverse: usize,
+    /// The sub-steps' coefficients.
+    sub: Option<Box<Sub>>,
 }
 
 /// The solver's modal data for one model, its elements and step.
@@ -154,10 +187,15 @@ pub(super) struct Engine {
     dv: Vec<C>,
     dvl: Vec<C>,
     dvl2: Vec<C>,
-    /// `E`, `DB₀`, `DAB₀`, `DAB₁ + DB₀` (row-major elements × inputs) and `DAG` (elements ×
+    /// `[DV; DVΛ]` mode-major (`[k * 2q + r]`), and the inputs' terms `[E; DB₀]` of `u` and
+    /// `[0; E]` of `u̇` input-major (`[i * 2q + r]`): the deflections and rates together.
+    ev_re: Vec<f64>,
+    ev_im: Vec<f64>,
+    ev_u: Vec<f64>,
+    ev_udot: Vec<f64>,
+    /// `E`, `DAB₀`, `DAB₁ + DB₀` (row-major elements × inputs) and `DAG` (elements ×
     /// elements).
     e_u: Vec<f64>,
-    db0: Vec<f64>,
     dab0: Vec<f64>,
     dab1: Vec<f64>,
     dag: Vec<f64>,
@@ -203,6 +241,18 @@ impl Engine {
                 .collect()
         };
         let (dvl, dvl2) = (times(&dv, 1), times(&dv, 2));
+        let mut stacked = Vec::with_capacity(2 * ne * nk);
+        stacked.extend_from_slice(&dv);
+        stacked.extend_from_slice(&dvl);
+        let (ev_re, ev_im) = mode_major(&stacked, 2 * ne);
+        let (mut ev_u, mut ev_udot) = (vec![0.0; nu * 2 * ne], vec![0.0; nu * 2 * ne]);
+        for i in 0..nu {
+            for j in 0..ne {
+                ev_u[i * 2 * ne + j] = solver.e[(j, i)];
+                ev_u[i * 2 * ne + ne + j] = solver.dvu[(j, i)];
+                ev_udot[i * 2 * ne + ne + j] = solver.e[(j, i)];
+            }
+        }
         let dab0 = &solver.dv * &ss.b0;
         let dab1 = &solver.dv * &ss.b1 + &solver.dvu;
         let dag = &solver.dv * &solver.g;
@@ -220,8 +270,11 @@ impl Engine {
             dv,
             dvl,
             dvl2,
+            ev_re,
+            ev_im,
+            ev_u,
+            ev_udot,
             e_u: row_major(&solver.e),
-            db0: row_major(&solver.dvu),
             dab0: row_major(&dab0),
             dab1: row_major(&dab1),
             dag: row_major(&dag),
@@ -260,49 +313,85 @@ impl Engine {
 
     /// The coefficients of a (sub-)step of `len_s`, with `P`, `Q` in the columns `active`.
     fn sub(&self, len_s: f64, active: &[usize]) -> Sub {
+        let mut m = Sub {
+            mu: Vec::new(),
+            ua: Vec::new(),
+            ub: Vec::new(),
+            u1: Vec::new(),
+            fa: Vec::new(),
+            fb: Vec::new(),
+            p: Vec::new(),
+            q: Vec::new(),
+        };
+        self.sub_into(len_s, active, &mut m);
+        m
+    }
+
+    /// [`Self::sub`] into `m`'s buffers.
+    fn sub_into(&self, len_s: f64, active: &[usize], m: &mut Sub) {
         let (nk, nu, ne) = (self.nk, self.nu, self.ne);
-        let mut mu = Vec::with_capacity(nk);
-        let (mut k0, mut k1, mut k2) = (Vec::with_capacity(nk), Vec::with_capacity(nk), Vec::with_capacity(nk));
-        for &l in &self.lambda {
-            let z = l * len_s;
-            let (f1, f2) = phi_functions(z);
-            mu.push(z.exp());
+        m.mu.clear();
+        let mut k0 = [C::new(0.0, 0.0); MAX_MODES_ON_STACK];
+        let mut k1 = k0;
+        let mut k2 = k0;
+        let (mut k0_heap, mut k1_heap, mut k2_heap);
+        let (k0, k1, k2): (&mut [C], &mut [C], &mut [C]) = if nk <= MAX_MODES_ON_STACK {
+            (&mut k0[..nk], &mut k1[..nk], &mut k2[..nk])
+        } else {
+            k0_heap = vec![C::new(0.0, 0.0); nk];
+            k1_heap = k0_heap.clone();
+            k2_heap = k0_heap.clone();
+            (&mut k0_heap[..], &mut k1_heap[..], &mut k2_heap[..])
+        };
+        for (k, &l) in self.lambda.iter().enumerate() {
+            let (mu, f1, f2) = exp_and_phi_functions(l * len_s);
+            m.mu.push(mu);
             // τφ₁ weighs w_a, τφ₂ the change w_b − w_a: w_a's coefficient is τ(φ₁ − φ₂).
-            k0.push((f1 - f2) * len_s);
-            k1.push(f1 * len_s);
-            k2.push(f2 * len_s);
+            k0[k] = (f1 - f2) * len_s;
+            k1[k] = f1 * len_s;
+            k2[k] = f2 * len_s;
         }
-        let scaled = |w: &[C], k: &[C]| -> Vec<C> { w.iter().enumerate().map(|(i, x)| x * k[i % nk]).collect() };
-        let (ua, ub, u1) = (scaled(&self.wu, &k0), scaled(&self.wu, &k2), scaled(&self.w1, &k1));
-        let (fa, fb) = (scaled(&self.wg, &k0), scaled(&self.wg, &k2));
-        let (mut p, mut q) = (vec![0.0; ne * ne], vec![0.0; ne * ne]);
+        let scaled = |w: &[C], k: &[C], out: &mut Vec<C>| {
+            out.clear();
+            out.extend(w.iter().enumerate().map(|(i, x)| x * k[i % nk]));
+        };
+        scaled(&self.wu, k0, &mut m.ua);
+        scaled(&self.wu, k2, &mut m.ub);
+        scaled(&self.w1, k1, &mut m.u1);
+        scaled(&self.wg, k0, &mut m.fa);
+        scaled(&self.wg, k2, &mut m.fb);
+        m.p.resize(ne * ne, 0.0);
+        m.q.resize(ne * ne, 0.0);
         for j in 0..ne {
             for &l in active {
-                let col = &fb[l * nk..(l + 1) * nk];
-                p[j * ne + l] = re_dot(&self.dv[j * nk..(j + 1) * nk], col);
-                q[j * ne + l] = re_dot(&self.dvl[j * nk..(j + 1) * nk], col);
+                let col = &m.fb[l * nk..(l + 1) * nk];
+                m.p[j * ne + l] = re_dot(&self.dv[j * nk..(j + 1) * nk], col);
+                m.q[j * ne + l] = re_dot(&self.dvl[j * nk..(j + 1) * nk], col);
             }
         }
-        debug_assert_eq!(ua.len(), nu * nk);
-        Sub {
-            mu,
-            ua,
-            ub,
-            u1,
-            fa,
-            fb,
-            p,
-            q,
-        }
+        debug_assert_eq!(m.ua.len(), nu * nk);
     }
 
     /// `e = Re(DV ζ) + E u`, `v = Re(DVΛ ζ) + DB₀ u + E u̇`.
     fn project(&self, z: &[C], u: &[f64], udot: &[f64], e: &mut [f64], v: &mut [f64]) {
-        let nk = self.nk;
-        for j in 0..self.ne {
-            e[j] = re_dot(&self.dv[j * nk..(j + 1) * nk], z) + row_dot(&self.e_u, j, u);
-            v[j] = re_dot(&self.dvl[j * nk..(j + 1) * nk], z) + row_dot(&self.db0, j, u) + row_dot(&self.e_u, j, udot);
+        let ne = self.ne;
+        let mut stack = [0.0; 64];
+        let mut heap;
+        let ev: &mut [f64] = if 2 * ne <= stack.len() {
+            &mut stack[..2 * ne]
+        } else {
+            heap = vec![0.0; 2 * ne];
+            &mut heap
+        };
+        apply_mode_major(&self.ev_re, &self.ev_im, z, ev);
+        for (i, (&ui, &di)) in u.iter().zip(udot).enumerate() {
+            let r = i * 2 * ne..(i + 1) * 2 * ne;
+            for ((o, a), b) in ev.iter_mut().zip(&self.ev_u[r.clone()]).zip(&self.ev_udot[r]) {
+                *o += a * ui + b * di;
+            }
         }
+        e.copy_from_slice(&ev[..ne]);
+        v.copy_from_slice(&ev[ne..]);
     }
 
     /// `δ̈` of element `j` (module docs).
@@ -390,18 +479,26 @@ impl Engine {
             v0,
             rhs,
             full_inverse,
+            last_inverse,
             ..
         } = work;
         self.project(&out.z, u_b, udot, e0, v0);
         let fresh;
         let inv = if is_full {
-            if !full_inverse.contains_key(regimes) {
-                if full_inverse.len() >= JACOBIAN_CACHE {
-                    full_inverse.clear();
+            if full_inverse.get(*last_inverse).is_none_or(|(r, _)| r != regimes) {
+                match full_inverse.iter().position(|(r, _)| r == regimes) {
+                    Some(i) => *last_inverse = i,
+                    None => {
+                        if full_inverse.len() >= JACOBIAN_CACHE {
+                            full_inverse.clear();
+                        }
+                        let inv = self.inverse_jacobian(solver, m, regimes, active)?;
+                        full_inverse.push((regimes.to_vec(), inv));
+                        *last_inverse = full_inverse.len() - 1;
+                    }
                 }
-                full_inverse.insert(regimes.to_vec(), self.inverse_jacobian(solver, m, regimes, active)?);
             }
-            &full_inverse[regimes]
+            &full_inverse[*last_inverse].1
         } else {
             fresh = self.inverse_jacobian(solver, m, regimes, active)?;
             &fresh
@@ -531,7 +628,9 @@ impl Engine {
             e0: vec![0.0; ne],
             v0: vec![0.0; ne],
             rhs: Vec::with_capacity(ne),
-            full_inverse: HashMap::new(),
+            full_inverse: Vec::new(),
+            last_inverse: 0,
+            sub: None,
         };
         let mut udot_new = vec![0.0; nu];
         for k in 0..n.saturating_sub(1) {
@@ -624,8 +723,11 @@ impl Engine {
                 work.active.clear();
                 work.active
                     .extend((0..self.ne).filter(|&j| !solver.is_linear(j, regimes[j])));
-                let m = self.sub(tau, &work.active);
-                active |= self.substep(solver, &m, false, &z, &u, &u_tau, udot, &f, regimes, work, &mut at)?;
+                let mut m = work.sub.take().unwrap_or_else(|| Box::new(self.sub(tau, &[])));
+                self.sub_into(tau, &work.active, &mut m);
+                let result = self.substep(solver, &m, false, &z, &u, &u_tau, udot, &f, regimes, work, &mut at);
+                work.sub = Some(m);
+                active |= result?;
                 stats.sub_steps += 1;
             } else {
                 at.z.copy_from_slice(&z);
@@ -667,8 +769,11 @@ impl Engine {
             work.active.clear();
             work.active
                 .extend((0..self.ne).filter(|&j| !solver.is_linear(j, regimes[j])));
-            let m = self.sub(h - t, &work.active);
-            active |= self.substep(solver, &m, false, &z, &u, u_b, udot, &f, regimes, work, end)?;
+            let mut m = work.sub.take().unwrap_or_else(|| Box::new(self.sub(h - t, &[])));
+            self.sub_into(h - t, &work.active, &mut m);
+            let result = self.substep(solver, &m, false, &z, &u, u_b, udot, &f, regimes, work, end);
+            work.sub = Some(m);
+            active |= result?;
             stats.sub_steps += 1;
             solver.flagged_into(regimes, &end.e, &end.v, &mut flagged);
             if flagged.is_empty() {
