@@ -20,6 +20,7 @@ use crate::error::Error;
 use crate::vehicle::model::Quantity;
 use crate::vehicle::{Assembly, Target, Vehicle};
 use nalgebra::{DMatrix, DVector, DVectorView};
+use std::cell::RefCell;
 
 /// What a nonlinear ride found beyond its outputs.
 pub(super) struct Outcome {
@@ -101,11 +102,26 @@ where
     let front = vehicle.wheels.iter().map(|w| w.x_m).fold(f64::NEG_INFINITY, f64::max);
     let offsets: Vec<f64> = vehicle.wheels.iter().map(|w| front - w.x_m).collect();
     let n_steps = (duration_s / dt_s).ceil() as usize + 1;
-    let input_at = |k: usize, u: &mut [f64]| {
+    let road_at = |k: usize, u: &mut [f64]| {
         let x = speed_mps * dt_s * k as f64;
         for (wheel, (ui, offset)) in u.iter_mut().zip(&offsets).enumerate() {
             *ui = road(x - offset, wheel);
         }
+    };
+    // The solver reads sample k + 1 just after the outputs of sample k read it for the road's
+    // central-difference velocity: the last samples are kept so that each is computed once.
+    let recent = RefCell::new(Recent {
+        samples: [usize::MAX; RECENT],
+        u: vec![0.0; RECENT * ss.n_inputs()],
+    });
+    let input_at = |k: usize, u: &mut [f64]| {
+        let mut recent = recent.borrow_mut();
+        let (slot, nu) = (k % RECENT, u.len());
+        if recent.samples[slot] != k {
+            road_at(k, &mut recent.u[slot * nu..(slot + 1) * nu]);
+            recent.samples[slot] = k;
+        }
+        u.copy_from_slice(&recent.u[slot * nu..(slot + 1) * nu]);
     };
     let nu = ss.n_inputs();
     let mut u0 = vec![0.0; nu];
@@ -153,6 +169,15 @@ where
         stop_forces_n: adapter.stop_forces_n,
     })
 }
+
+/// Road samples kept by [`drive`]: sample `samples[i]` in `u[i * inputs..]`.
+struct Recent {
+    samples: [usize; RECENT],
+    u: Vec<f64>,
+}
+
+/// Road samples [`drive`] keeps (the outputs read one sample ahead of the solver).
+const RECENT: usize = 4;
 
 /// The deflection rate of a damper law, `δ̇ = (DA)s + (DB₀)u + E u̇`, and its held damping.
 struct Rate {
@@ -217,15 +242,24 @@ impl<F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> NonlinearSink for Outputs
         self.y.copy_from_slice(&self.read[..ny]);
         let u = DVectorView::from_slice(&self.u, self.u.len());
         let udot = DVectorView::from_slice(&self.udot, self.udot.len());
-        self.y.gemv(1.0, &self.ss.d0, &u, 1.0);
-        self.y.gemv(1.0, &self.ss.d1, &udot, 1.0);
-        self.y.gemv(
-            1.0,
-            &self.h,
-            &DVectorView::from_slice(deviation_n, deviation_n.len()),
-            1.0,
-        );
-        self.sink.record(k, self.y.as_slice());
+        // y += D₀u + D₁u̇ + HΔf, column by column (column-major storage), zero forces skipped.
+        let y = self.y.as_mut_slice();
+        fn column(m: &DMatrix<f64>, i: usize) -> &[f64] {
+            &m.as_slice()[i * m.nrows()..(i + 1) * m.nrows()]
+        }
+        for (i, (&ui, &di)) in self.u.iter().zip(&self.udot).enumerate() {
+            for ((yo, a), b) in y.iter_mut().zip(column(&self.ss.d0, i)).zip(column(&self.ss.d1, i)) {
+                *yo += a * ui + b * di;
+            }
+        }
+        for (j, &f) in deviation_n.iter().enumerate() {
+            if f != 0.0 {
+                for (yo, a) in y.iter_mut().zip(column(&self.h, j)) {
+                    *yo += a * f;
+                }
+            }
+        }
+        self.sink.record(k, y);
         let mut damper = ny;
         for (j, (rate, range)) in self.rates.iter().zip(&mut self.force_range_n).enumerate() {
             let f = match rate {

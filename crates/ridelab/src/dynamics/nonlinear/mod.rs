@@ -883,6 +883,12 @@ impl Solver {
         v.gemv(1.0, &self.e, udot, 1.0);
     }
 
+    /// The elements outside their linear regime, into `out`.
+    fn active_into(&self, regimes: &[usize], out: &mut Vec<usize>) {
+        out.clear();
+        out.extend((0..regimes.len()).filter(|&j| !self.is_linear(j, regimes[j])));
+    }
+
     fn all_linear(&self, regimes: &[usize]) -> bool {
         regimes.iter().enumerate().all(|(j, &r)| self.is_linear(j, r))
     }

@@ -351,15 +351,26 @@ impl Engine {
             k1[k] = f1 * len_s;
             k2[k] = f2 * len_s;
         }
-        let scaled = |w: &[C], k: &[C], out: &mut Vec<C>| {
-            out.clear();
-            out.extend(w.iter().enumerate().map(|(i, x)| x * k[i % nk]));
+        // Column by column of W (`nk` modes each); of `W_G` only the active elements' columns
+        // (an element in a linear regime has Δf = 0 at both ends of the sub-step).
+        let scaled = |w: &[C], k: &[C], columns: Option<&[usize]>, out: &mut Vec<C>| {
+            out.resize(w.len(), C::new(0.0, 0.0));
+            let mut one = |c: usize| {
+                let (src, dst) = (&w[c * nk..(c + 1) * nk], &mut out[c * nk..(c + 1) * nk]);
+                for ((o, x), kk) in dst.iter_mut().zip(src).zip(k.iter()) {
+                    *o = x * kk;
+                }
+            };
+            match columns {
+                Some(cols) => cols.iter().for_each(|&c| one(c)),
+                None => (0..w.len() / nk.max(1)).for_each(one),
+            }
         };
-        scaled(&self.wu, k0, &mut m.ua);
-        scaled(&self.wu, k2, &mut m.ub);
-        scaled(&self.w1, k1, &mut m.u1);
-        scaled(&self.wg, k0, &mut m.fa);
-        scaled(&self.wg, k2, &mut m.fb);
+        scaled(&self.wu, k0, None, &mut m.ua);
+        scaled(&self.wu, k2, None, &mut m.ub);
+        scaled(&self.w1, k1, None, &mut m.u1);
+        scaled(&self.wg, k0, Some(active), &mut m.fa);
+        scaled(&self.wg, k2, Some(active), &mut m.fb);
         m.p.resize(ne * ne, 0.0);
         m.q.resize(ne * ne, 0.0);
         for j in 0..ne {
@@ -404,8 +415,18 @@ impl Engine {
     }
 
     /// The predictor's state, `Δf_b = 0`: `e^{λτ}ζ_a` plus the road input's and `Δf_a`'s terms.
+    /// Of `Δf_a` only the elements in `active` are read (the others are in a linear regime,
+    /// `Δf_a = 0`).
     #[allow(clippy::too_many_arguments)]
-    fn predict(&self, m: &Sub, z_a: &[C], u_a: &[f64], u_b: &[f64], udot: &[f64], f_a: &[f64], out: &mut [C]) {
+    fn predict(
+        &self,
+        m: &Sub,
+        z_a: &[C],
+        (u_a, u_b, udot): (&[f64], &[f64], &[f64]),
+        f_a: &[f64],
+        active: &[usize],
+        out: &mut [C],
+    ) {
         let nk = self.nk;
         for ((o, mu), z) in out.iter_mut().zip(&m.mu).zip(z_a) {
             *o = mu * z;
@@ -417,7 +438,8 @@ impl Engine {
                 *o += ca * a + cb * b + c1 * d;
             }
         }
-        for (j, &f) in f_a.iter().enumerate() {
+        for &j in active {
+            let f = f_a[j];
             if f != 0.0 {
                 for (o, c) in out.iter_mut().zip(&m.fa[j * nk..(j + 1) * nk]) {
                     *o += c * f;
@@ -463,10 +485,8 @@ impl Engine {
         work: &mut Work,
         out: &mut End,
     ) -> Result<bool, Error> {
-        self.predict(m, z_a, u_a, u_b, udot, f_a, &mut out.z);
-        work.active.clear();
-        work.active
-            .extend((0..self.ne).filter(|&j| !solver.is_linear(j, regimes[j])));
+        solver.active_into(regimes, &mut work.active);
+        self.predict(m, z_a, (u_a, u_b, udot), f_a, &work.active, &mut out.z);
         if work.active.is_empty() {
             out.f.fill(0.0);
             self.project(&out.z, u_b, udot, &mut out.e, &mut out.v);
@@ -720,9 +740,7 @@ impl Engine {
             }
             // The sub-step to the event (skipped when the event is at its start).
             if tau > 0.0 {
-                work.active.clear();
-                work.active
-                    .extend((0..self.ne).filter(|&j| !solver.is_linear(j, regimes[j])));
+                solver.active_into(regimes, &mut work.active);
                 let mut m = work.sub.take().unwrap_or_else(|| Box::new(self.sub(tau, &[])));
                 self.sub_into(tau, &work.active, &mut m);
                 let result = self.substep(solver, &m, false, &z, &u, &u_tau, udot, &f, regimes, work, &mut at);
@@ -766,9 +784,7 @@ impl Engine {
                 end.v.copy_from_slice(&at.v);
                 break;
             }
-            work.active.clear();
-            work.active
-                .extend((0..self.ne).filter(|&j| !solver.is_linear(j, regimes[j])));
+            solver.active_into(regimes, &mut work.active);
             let mut m = work.sub.take().unwrap_or_else(|| Box::new(self.sub(h - t, &[])));
             self.sub_into(h - t, &work.active, &mut m);
             let result = self.substep(solver, &m, false, &z, &u, u_b, udot, &f, regimes, work, end);
