@@ -18,7 +18,7 @@
 //!   (`∫₀^τ e^{λr}(τ − r) dr / τ = τ φ₂(λτ)`, by parts). One mode of each complex-conjugate pair
 //!   is kept and its real part doubled. Cost `O(n·modes·(n + m))` per step length, no
 //!   factorisation: the nonlinear solver needs new matrices at every located event
-//!   (`dynamics/nonlinear.rs`), and this is what makes events cheap.
+//!   (`dynamics/nonlinear/`), and this is what makes events cheap.
 //!
 //! The modal form is only as good as the eigenvector basis: [`ModalHold::new`] builds it and
 //! accepts it only when it reproduces the block exponential's three matrices to
@@ -89,6 +89,7 @@ pub(crate) fn phi_functions(z: Complex64) -> (Complex64, Complex64) {
 /// cancellation, the Taylor series of `φ₂ = Σ zᵏ/(k+2)!` (Horner) with as many terms as `|z|`
 /// needs for a remainder below `1e-17·φ₂(0)`, and from it `φ₁ = 1 + zφ₂` and `e^z = 1 + zφ₁`
 /// (no cancellation: the added terms are smaller than 1); outside, the closed forms.
+#[inline(always)]
 pub(crate) fn exp_and_phi_functions(z: Complex64) -> (Complex64, Complex64, Complex64) {
     let r = z.norm();
     if r < 1.0 {

@@ -70,7 +70,15 @@
 //! `Discretisation::first_order_hold`, bit for bit: a model whose elements stay in their linear
 //! range runs the linear exact recursion.
 //!
-//! # Cost
+//! # Two implementations of the same solver
+//!
+//! What follows is the *dense* solver, with the physical state and the `n × n` matrices: the
+//! reference. [`Solver::run`] runs the same predictor, corrector, regimes and event location in
+//! the modal coordinates of the linear core (`nonlinear/modal.rs`, where the step is diagonal and
+//! an event needs no matrix) whenever the modal form of the hold integrals is accepted (below);
+//! [`Solver::reference`] runs the dense one, and the tests hold the two together.
+//!
+//! # Cost (of the dense solver; the modal one's is in `nonlinear/modal.rs`)
 //!
 //! With `n` states, `m` inputs and `q` elements, a step in which nothing is active costs the
 //! linear step (`n² + 2nm` multiply-adds) plus the margins (`2qn`). An active step adds `2qn` for

@@ -328,6 +328,7 @@ impl Engine {
     }
 
     /// [`Self::sub`] into `m`'s buffers.
+    #[inline(always)]
     fn sub_into(&self, len_s: f64, active: &[usize], m: &mut Sub) {
         let (nk, nu, ne) = (self.nk, self.nu, self.ne);
         m.mu.clear();
@@ -384,6 +385,7 @@ impl Engine {
     }
 
     /// `e = Re(DV ζ) + E u`, `v = Re(DVΛ ζ) + DB₀ u + E u̇`.
+    #[inline(always)]
     fn project(&self, z: &[C], u: &[f64], udot: &[f64], e: &mut [f64], v: &mut [f64]) {
         let ne = self.ne;
         let mut stack = [0.0; 64];
@@ -406,6 +408,7 @@ impl Engine {
     }
 
     /// `δ̈` of element `j` (module docs).
+    #[inline(always)]
     fn acceleration(&self, j: usize, z: &[C], u: &[f64], udot: &[f64], f: &[f64]) -> f64 {
         let nk = self.nk;
         re_dot(&self.dvl2[j * nk..(j + 1) * nk], z)
@@ -418,6 +421,7 @@ impl Engine {
     /// Of `Δf_a` only the elements in `active` are read (the others are in a linear regime,
     /// `Δf_a = 0`).
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     fn predict(
         &self,
         m: &Sub,
@@ -471,6 +475,7 @@ impl Engine {
     /// One (sub-)step with frozen regimes: predictor, then the corrector on `Δf_b`. Returns
     /// whether any element was active.
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     fn substep(
         &self,
         solver: &Solver,
@@ -576,8 +581,42 @@ impl Engine {
         Ok(true)
     }
 
-    /// Runs from the physical state `s0` over the input (as [`Solver::run`]).
+    /// Runs from the physical state `s0` over the input (as [`Solver::run`]). `pulp` compiles
+    /// the run for x86-64-v3 (AVX2) besides the baseline and runs the one the processor has, as
+    /// the linear recursion does (`dynamics/simulate.rs`): the same operations in the same
+    /// order, so both give the same bits.
     pub(super) fn run<I: InputSource + ?Sized, S: NonlinearSink + ?Sized>(
+        &self,
+        solver: &Solver,
+        s0: &DVector<f64>,
+        input: &mut I,
+        sink: &mut S,
+    ) -> Result<RunStats, Error> {
+        struct Dispatch<'a, I: ?Sized, S: ?Sized> {
+            engine: &'a Engine,
+            solver: &'a Solver,
+            s0: &'a DVector<f64>,
+            input: &'a mut I,
+            sink: &'a mut S,
+        }
+        impl<I: InputSource + ?Sized, S: NonlinearSink + ?Sized> pulp::WithSimd for Dispatch<'_, I, S> {
+            type Output = Result<RunStats, Error>;
+            #[inline(always)]
+            fn with_simd<Simd: pulp::Simd>(self, _simd: Simd) -> Self::Output {
+                self.engine.run_inlined(self.solver, self.s0, self.input, self.sink)
+            }
+        }
+        pulp::Arch::new().dispatch(Dispatch {
+            engine: self,
+            solver,
+            s0,
+            input,
+            sink,
+        })
+    }
+
+    #[inline(always)]
+    fn run_inlined<I: InputSource + ?Sized, S: NonlinearSink + ?Sized>(
         &self,
         solver: &Solver,
         s0: &DVector<f64>,
@@ -697,6 +736,7 @@ impl Engine {
 
     /// Advances grid step `k` from `z_a`, splitting it at events (as the dense solver's step).
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     fn step(
         &self,
         solver: &Solver,
@@ -804,6 +844,7 @@ impl Engine {
     /// The first time in `[0, len]` at which a flagged element's margin reaches zero, on the
     /// cubic Hermite interpolant of the sub-step from `(z, u, f)` to `end` (as the dense
     /// solver's `locate`).
+    #[inline(always)]
     fn locate(
         &self,
         solver: &Solver,
