@@ -234,6 +234,7 @@ impl<F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> Outputs<'_, F, S> {
 }
 
 impl<F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> NonlinearSink for Outputs<'_, F, S> {
+    #[inline(always)]
     fn record(&mut self, k: usize, at: &GridPoint<'_>) {
         self.road_around(k);
         let deviation_n = at.deviation_n;

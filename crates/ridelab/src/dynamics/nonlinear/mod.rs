@@ -525,6 +525,7 @@ impl GridPoint<'_> {
     }
 
     /// `out = M s` for the map `m` (one entry per row of `M`).
+    #[inline(always)]
     pub fn apply(&self, m: &StateMap, out: &mut [f64]) {
         match (self.state, &m.modal) {
             (StateRepr::Modal { z, .. }, Some((re, im))) if re.len() == m.physical.nrows() * z.len() => {
@@ -1237,7 +1238,21 @@ impl Solver {
     /// element whose margin is spent at deflections `e` and rates `v` (the new slope's) takes the
     /// regime it is in, an event when the law changes.
     fn grid_point_switches(&self, time_s: f64, regimes: &mut [usize], e: &[f64], v: &[f64], stats: &mut RunStats) {
-        for (j, el) in self.elements.iter().enumerate() {
+        self.grid_point_switches_of(0..self.elements.len(), time_s, regimes, e, v, stats);
+    }
+
+    /// [`Self::grid_point_switches`] of the elements `candidates` only.
+    fn grid_point_switches_of(
+        &self,
+        candidates: impl IntoIterator<Item = usize>,
+        time_s: f64,
+        regimes: &mut [usize],
+        e: &[f64],
+        v: &[f64],
+        stats: &mut RunStats,
+    ) {
+        for j in candidates {
+            let el = &self.elements[j];
             let d = el.static_deflection_m + e[j];
             if el.law.margin(regimes[j], d, v[j]) < 0.0 {
                 let r = el.law.classify(d, v[j]);

@@ -199,6 +199,8 @@ pub(super) struct Engine {
     dab0: Vec<f64>,
     dab1: Vec<f64>,
     dag: Vec<f64>,
+    /// The elements whose rate reads the road's slope (`E` row not zero).
+    rate_reads_road: Vec<usize>,
     full: Sub,
 }
 
@@ -278,6 +280,7 @@ impl Engine {
             dab0: row_major(&dab0),
             dab1: row_major(&dab1),
             dag: row_major(&dag),
+            rate_reads_road: (0..ne).filter(|&j| solver.e.row(j).iter().any(|x| *x != 0.0)).collect(),
             full: Sub {
                 mu: Vec::new(),
                 ua: Vec::new(),
@@ -692,6 +695,7 @@ impl Engine {
             sub: None,
         };
         let mut udot_new = vec![0.0; nu];
+        let mut checked_at_end = false;
         for k in 0..n.saturating_sub(1) {
             if k > 0 {
                 input.fill(k + 1, &mut u_b);
@@ -706,10 +710,18 @@ impl Engine {
                     *vj = end_v + change;
                 }
                 udot.copy_from_slice(&udot_new);
-                solver.grid_point_switches(k as f64 * h, &mut regimes, &e, &v, &mut stats);
+                // An element whose margin the last step checked at its end, at these e and v, is
+                // still inside its regime unless its rate reads the road's slope.
+                let time_s = k as f64 * h;
+                if checked_at_end {
+                    let candidates = self.rate_reads_road.iter().copied();
+                    solver.grid_point_switches_of(candidates, time_s, &mut regimes, &e, &v, &mut stats);
+                } else {
+                    solver.grid_point_switches_of(0..ne, time_s, &mut regimes, &e, &v, &mut stats);
+                }
                 solver.law(&regimes, &e, &v, &mut f);
             }
-            self.step(
+            checked_at_end = self.step(
                 solver,
                 k,
                 &z,
@@ -720,8 +732,9 @@ impl Engine {
                 &mut end,
                 &mut stats,
             )?;
-            z.copy_from_slice(&end.z);
-            f.copy_from_slice(&end.f);
+            // The next step overwrites all of `end`.
+            std::mem::swap(&mut z, &mut end.z);
+            std::mem::swap(&mut f, &mut end.f);
             sink.record(
                 k + 1,
                 &GridPoint {
@@ -735,6 +748,8 @@ impl Engine {
     }
 
     /// Advances grid step `k` from `z_a`, splitting it at events (as the dense solver's step).
+    /// Returns true when every element's margin was found non-negative at the step's end in the
+    /// regimes it ends in.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn step(
@@ -748,7 +763,7 @@ impl Engine {
         work: &mut Work,
         end: &mut End,
         stats: &mut RunStats,
-    ) -> Result<(), Error> {
+    ) -> Result<bool, Error> {
         let h = solver.dt_s;
         let mut active = self.substep(solver, &self.full, true, z_a, u_a, u_b, udot, f_a, regimes, work, end)?;
         let mut flagged = std::mem::take(&mut work.flagged);
@@ -756,13 +771,14 @@ impl Engine {
         if flagged.is_empty() {
             work.flagged = flagged;
             stats.active_steps += usize::from(active);
-            return Ok(());
+            return Ok(true);
         }
         // Event-split step: [t, h] remains, from (z, u, f).
         let (mut t, mut z, mut u, mut f) = (0.0, z_a.to_vec(), u_a.to_vec(), f_a.to_vec());
         let mut at = End::new(self.nk, self.ne);
         let mut u_tau = vec![0.0; self.nu];
         let mut n_events = 0;
+        let mut checked = false;
         loop {
             if n_events == MAX_EVENTS_PER_STEP {
                 for &j in &flagged {
@@ -833,12 +849,13 @@ impl Engine {
             stats.sub_steps += 1;
             solver.flagged_into(regimes, &end.e, &end.v, &mut flagged);
             if flagged.is_empty() {
+                checked = true;
                 break;
             }
         }
         work.flagged = flagged;
         stats.active_steps += usize::from(active);
-        Ok(())
+        Ok(checked)
     }
 
     /// The first time in `[0, len]` at which a flagged element's margin reaches zero, on the
