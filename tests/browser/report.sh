@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Headless-Chromium test of the HTML ride report (issue 5): the report loads without script
-# errors, every figure renders (non-zero size, with drawn lines), it asks for nothing over the
+# Headless-Chromium test of the HTML ride report (issues 5 and 15): the report loads without
+# script errors, every static figure renders (non-zero size, with drawn lines), every interactive
+# chart along the road draws every series in a colour of its own with the legend off the data,
+# zooming one chart zooms the others (the page's #selftest), it asks for nothing over the
 # network, and a screenshot is kept as an artefact.
 #
 #   tests/browser/report.sh RIDELAB_BINARY OUT_DIR
@@ -60,7 +62,9 @@ report="$out/report.html"
 "$bin" ride planar-12dof-iso5982 --road class:C,seed=4,length=300,spacing=0.025 --speed 60,90,120 \
     --contact point,average,cams --segment 100 --report "$report" >"$out/ride.txt"
 expected=$(grep -c '<figure class="plot">' "$report")
-[ "$expected" -ge 6 ] || { echo "report.sh: only $expected figures in the report" >&2; exit 1; }
+[ "$expected" -ge 3 ] || { echo "report.sh: only $expected static figures in the report" >&2; exit 1; }
+charts=$(grep -o '<div class="chart" data-chart="[0-9]*"' "$report" | wc -l)
+[ "$charts" -ge 6 ] || { echo "report.sh: only $charts interactive charts in the report" >&2; exit 1; }
 # Self-contained: no external resource may be requested (the SVG namespace is not a request).
 if grep -Eo '(src|href)="[^"#][^"]*"' "$report" | grep -v '^href="data:' >"$out/external.txt"; then
     echo "report.sh: the report refers to external resources:" >&2
@@ -83,7 +87,25 @@ if grep -E 'Uncaught|CONSOLE.*(Error|error)' "$out/chromium.log" >&2; then
     echo "report.sh: script errors in the browser log" >&2
     exit 1
 fi
+# The interactive charts: every series of every chart drew pixels of its colour, the series of a
+# chart differ in colour, no legend over the plotted area (the page's own checks, on <body>).
+drawn=$(grep -o 'data-charts-drawn="[^"]*"' "$out/report.dom.html" | head -1)
+hygiene=$(grep -o 'data-hygiene="[^"]*"' "$out/report.dom.html" | head -1)
+if [ "$drawn" != "data-charts-drawn=\"$charts\"" ] || [ "$hygiene" != 'data-hygiene="ok"' ]; then
+    echo "report.sh: expected $charts charts with every series drawn and hygiene ok, got $drawn $hygiene" >&2
+    grep -o 'data-series-drawn="[^"]*"' "$out/report.dom.html" >&2 || true
+    exit 1
+fi
+# Linked along the road: zooming the first chart (the page's #selftest) sets the same range on all.
+timeout 120 chromium "${flags[@]}" --virtual-time-budget=10000 --dump-dom "$url#selftest" >"$out/selftest.dom.html" \
+    2>>"$out/chromium.log"
+linked=$(grep -o 'data-linked="[^"]*"' "$out/selftest.dom.html" | head -1)
+if [ "$linked" != 'data-linked="ok"' ]; then
+    echo "report.sh: zooming one chart did not zoom the others: $linked" >&2
+    exit 1
+fi
 timeout 120 chromium "${flags[@]}" --hide-scrollbars --window-size=1100,5000 --screenshot="$out/report.png" "$url" \
     >>"$out/chromium.log" 2>&1
 [ -s "$out/report.png" ] || { echo "report.sh: no screenshot" >&2; exit 1; }
-echo "report.sh: $expected of $expected plots rendered, no errors; screenshot $out/report.png"
+size=$(wc -c <"$report")
+echo "report.sh: $expected of $expected static plots rendered, $charts of $charts interactive charts drawn and linked, no errors; $size bytes; screenshot $out/report.png"

@@ -214,7 +214,11 @@ fn ride_runs_every_contact_model_at_every_speed_with_segments_and_a_report() {
     );
     let html = std::fs::read_to_string(&report).unwrap();
     assert!(html.starts_with("<!DOCTYPE html>") && html.trim_end().ends_with("</html>"));
-    assert_eq!(html.matches("<figure class=\"plot\">").count(), 7);
+    // Static figures (PSDs, transfer functions, comfort against speed) and the interactive
+    // ones along the road (road and segments, seats, tyres).
+    assert_eq!(html.matches("<figure class=\"plot\">").count(), 4);
+    assert_eq!(html.matches("<figure class=\"plot interactive\">").count(), 3);
+    assert!(html.contains("<section class=\"verdict\">"));
     assert!(html.contains("Tyre forces and stop contacts") && html.contains("0: lift-off"));
     assert!(html.contains("Segments") && html.contains("90 km/h, cams"));
 }

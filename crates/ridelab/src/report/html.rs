@@ -11,7 +11,8 @@
 //! browser test (`tests/browser/report.sh`).
 
 use super::data::ReportData;
-use super::plot::{Dash, LineStyle, Panel, Series, decimate, svg};
+use super::interactive::{AlongRoad, Chart, Data, Stepped, chart_html};
+use super::plot::{Dash, LineStyle, Panel, Series, svg};
 use crate::error::Error;
 use crate::ride::Ride;
 use crate::road::Profile;
@@ -78,8 +79,14 @@ pub fn ride_report(r: &RideReport) -> Result<String, Error> {
     render(&super::data::prepare(r)?)
 }
 
-/// One figure of the report: its SVG, or why it could not be made.
-type Figure = (String, Result<String, String>);
+/// What a figure holds: a static SVG, or interactive charts along the road (`interactive`).
+enum Content {
+    Svg(String),
+    Charts { key: Option<String>, charts: Vec<Chart> },
+}
+
+/// One figure of the report: its content, or why it could not be made.
+type Figure = (String, Result<Content, String>);
 
 /// The figures of the report, in order, and those that could not be made (shown after them).
 #[derive(Default)]
@@ -93,8 +100,17 @@ impl Figures {
     fn add(&mut self, caption: &str, panels: &[Panel], height: u32) -> Result<(), Error> {
         let s = svg(panels, 1000, height)?;
         let start = s.find("<svg").unwrap_or(0);
-        self.drawn.push((caption.to_string(), Ok(s[start..].to_string())));
+        self.drawn
+            .push((caption.to_string(), Ok(Content::Svg(s[start..].to_string()))));
         Ok(())
+    }
+
+    /// Interactive charts along the road under `caption`, with a sentence on the runs' styles.
+    fn add_charts(&mut self, caption: &str, key: Option<String>, charts: Vec<Chart>) {
+        if !charts.is_empty() {
+            self.drawn
+                .push((caption.to_string(), Ok(Content::Charts { key, charts })));
+        }
     }
 
     /// A figure that could not be made, and why.
@@ -122,30 +138,30 @@ pub(crate) fn render(d: &ReportData) -> Result<String, Error> {
 fn road_figures(d: &ReportData, figures: &mut Figures) -> Result<(), Error> {
     let p = d.profile;
     // Road: elevation along each wheel path.
-    let x: Vec<f64> = (0..p.left_m.len()).map(|i| p.distance_m(i)).collect();
-    let road_series: Vec<Series> = p
+    let tracks = p
         .tracks()
         .into_iter()
-        .map(|(name, z)| {
-            let (xd, zd) = decimate(&x, z, 1500);
-            Series {
-                label: name.into(),
-                x: xd,
-                y: zd.iter().map(|v| v * 1000.0).collect(),
-            }
+        .enumerate()
+        .map(|(i, (name, z))| AlongRoad {
+            label: format!("{name} wheel path"),
+            start_m: p.start_m,
+            step_m: p.spacing_m,
+            values: z.iter().map(|v| v * 1000.0).collect(),
+            style: LineStyle::auto(i),
         })
         .collect();
-    figures.add(
-        "Road profile",
-        &[Panel {
-            title: format!("{}: elevation", d.road_name),
-            x_label: "distance [m]".into(),
-            y_label: "elevation [mm]".into(),
-            series: road_series,
-            ..Panel::default()
-        }],
-        380,
-    )?;
+    let mut charts = vec![Chart {
+        title: format!("{}: elevation", d.road_name),
+        y_label: "elevation [mm]".into(),
+        unit: "mm".into(),
+        zero_line: None,
+        height_px: 240,
+        data: Data::AlongRoad(tracks),
+    }];
+    let segments = segment_charts(d);
+    let key = if segments.is_empty() { None } else { style_key(d.runs) };
+    charts.extend(segments);
+    figures.add_charts("Road profile and its segments", key, charts);
     // Road PSD and the ISO 8608 class bounds.
     let psd_caption = "Road displacement PSD against the ISO 8608 class bounds";
     match &d.road_fits {
@@ -173,21 +189,19 @@ fn seat_figures(d: &ReportData, figures: &mut Figures) -> Result<(), Error> {
     let mut spectra = Vec::new();
     for (si, seat) in d.seat_names.iter().enumerate() {
         let Some(oi) = d.seat_outputs[si] else { continue };
-        let mut h = Vec::new();
+        let mut h: Vec<AlongRoad> = Vec::new();
         let mut sp = Vec::new();
         let mut st = Vec::new();
         for ((run, style), psd) in d.runs.iter().zip(&styles).zip(&d.seat_psds[si]) {
             let (Some(y), Some(psd)) = (run.series.as_ref().and_then(|s| s.outputs.get(oi)), psd) else {
                 continue;
             };
-            let step = run.speed_kmh / 3.6 * run.dt_s;
-            let mid0 = p.start_m + d.wheelbase_m / 2.0;
-            let at: Vec<f64> = (0..y.len()).map(|k| mid0 + k as f64 * step).collect();
-            let (dd, yd) = decimate(&at, y, 800);
-            h.push(Series {
+            h.push(AlongRoad {
                 label: run_label(run),
-                x: dd,
-                y: yd,
+                start_m: p.start_m + d.wheelbase_m / 2.0,
+                step_m: run.speed_kmh / 3.6 * run.dt_s,
+                values: y.clone(),
+                style: *style,
             });
             sp.push(Series {
                 label: run_label(run),
@@ -196,13 +210,13 @@ fn seat_figures(d: &ReportData, figures: &mut Figures) -> Result<(), Error> {
             });
             st.push(*style);
         }
-        history.push(Panel {
+        history.push(Chart {
             title: format!("{seat}: acceleration along the road (middle of the wheel base)"),
-            x_label: "distance [m]".into(),
             y_label: "acceleration [m/s²]".into(),
-            series: h,
-            styles: st.clone(),
-            ..Panel::default()
+            unit: "m/s²".into(),
+            zero_line: None,
+            height_px: 220,
+            data: Data::AlongRoad(h),
         });
         spectra.push(Panel {
             title: format!("{seat}: PSD of the weighted acceleration"),
@@ -216,7 +230,7 @@ fn seat_figures(d: &ReportData, figures: &mut Figures) -> Result<(), Error> {
         });
     }
     if !history.is_empty() {
-        figures.add("Seat accelerations", &history, 320)?;
+        figures.add_charts("Seat accelerations along the road", style_key(d.runs), history);
         figures.add("Weighted seat acceleration PSDs", &spectra, 340)?;
     }
     Ok(())
@@ -230,79 +244,164 @@ fn tyre_figure(d: &ReportData, figures: &mut Figures) -> Result<(), Error> {
     let p = d.profile;
     let styles = run_styles(d.runs);
     let Some(first) = d.runs.first() else { return Ok(()) };
-    let mut panels = Vec::new();
+    let mut charts = Vec::new();
     for (wi, tyre) in first.tyres.iter().enumerate() {
         let ahead = d.wheel_ahead_m.get(wi).copied().unwrap_or(0.0);
-        let mut lines = Vec::new();
-        let mut st = Vec::new();
-        for (run, style) in d.runs.iter().zip(&styles) {
-            let (Some(f), Some(t)) = (
-                run.series.as_ref().and_then(|s| s.tyre_forces_n.get(wi)),
-                run.tyres.get(wi),
-            ) else {
-                continue;
-            };
-            let step = run.speed_kmh / 3.6 * run.dt_s;
-            let at: Vec<f64> = (0..f.len()).map(|k| p.start_m + ahead + k as f64 * step).collect();
-            let total_kn: Vec<f64> = f.iter().map(|v| (t.static_force_n + v) / 1e3).collect();
-            let (x, y) = decimate(&at, &total_kn, 800);
-            lines.push(Series {
-                label: run_label(run),
-                x,
-                y,
-            });
-            st.push(*style);
-        }
+        let lines: Vec<AlongRoad> = d
+            .runs
+            .iter()
+            .zip(&styles)
+            .filter_map(|(run, style)| {
+                let f = run.series.as_ref()?.tyre_forces_n.get(wi)?;
+                let t = run.tyres.get(wi)?;
+                Some(AlongRoad {
+                    label: run_label(run),
+                    start_m: p.start_m + ahead,
+                    step_m: run.speed_kmh / 3.6 * run.dt_s,
+                    values: f.iter().map(|v| (t.static_force_n + v) / 1e3).collect(),
+                    style: *style,
+                })
+            })
+            .collect();
         if lines.is_empty() {
             continue;
         }
-        let span = (p.start_m, p.start_m + p.length_m());
-        panels.push(Panel {
+        charts.push(Chart {
             title: format!("{}: total tyre force along the road (at the wheel)", tyre.wheel),
-            x_label: "distance [m]".into(),
             y_label: "tyre force [kN]".into(),
-            series: lines,
-            styles: st,
-            references: vec![Series {
-                label: "0: lift-off".into(),
-                x: vec![span.0, span.1],
-                y: vec![0.0, 0.0],
-            }],
-            ..Panel::default()
+            unit: "kN".into(),
+            zero_line: Some("0: lift-off".into()),
+            height_px: 220,
+            data: Data::AlongRoad(lines),
         });
     }
     let mut stop_lines = Vec::new();
     for run in d.runs {
         let Some(series) = run.series.as_ref() else { continue };
-        let step = run.speed_kmh / 3.6 * run.dt_s;
-        let mid0 = p.start_m + d.wheelbase_m / 2.0;
         for (stop, f) in run.stops.iter().zip(&series.stop_forces_n) {
             if stop.engagements == 0 {
                 continue;
             }
-            let at: Vec<f64> = (0..f.len()).map(|k| mid0 + k as f64 * step).collect();
-            let kn: Vec<f64> = f.iter().map(|v| v / 1e3).collect();
-            let (x, y) = decimate(&at, &kn, 800);
-            stop_lines.push(Series {
+            stop_lines.push(AlongRoad {
                 label: format!("{} {} stop, {}", stop.element, stop.side, run_label(run)),
-                x,
-                y,
+                start_m: p.start_m + d.wheelbase_m / 2.0,
+                step_m: run.speed_kmh / 3.6 * run.dt_s,
+                values: f.iter().map(|v| v / 1e3).collect(),
+                style: LineStyle::auto(stop_lines.len()),
             });
         }
     }
     if !stop_lines.is_empty() {
-        panels.push(Panel {
+        charts.push(Chart {
             title: "stop forces along the road (middle of the wheel base): the stop contacts".into(),
-            x_label: "distance [m]".into(),
             y_label: "stop force [kN]".into(),
-            series: stop_lines,
-            ..Panel::default()
+            unit: "kN".into(),
+            zero_line: None,
+            height_px: 200,
+            data: Data::AlongRoad(stop_lines),
         });
     }
-    if !panels.is_empty() {
-        figures.add("Tyre forces and stop contacts", &panels, 300)?;
-    }
+    figures.add_charts("Tyre forces and stop contacts", style_key(d.runs), charts);
     Ok(())
+}
+
+/// The segments' IRI along the road and each seat's a_w per segment, every run in its style
+/// (stepped: a value holds over its segment); none when the runs have no segments.
+fn segment_charts(d: &ReportData) -> Vec<Chart> {
+    let Some(first) = d.runs.first() else { return Vec::new() };
+    if first.segments.is_empty() {
+        return Vec::new();
+    }
+    let mut bounds_m: Vec<f64> = first.segments.iter().map(|s| s.start_m).collect();
+    bounds_m.extend(first.segments.last().map(|s| s.end_m));
+    let mut charts = Vec::new();
+    let iri = |side: fn(&crate::ride::SegmentResult) -> Option<f64>, label: &str, i: usize| Stepped {
+        label: label.into(),
+        values: first.segments.iter().map(|s| side(s).unwrap_or(f64::NAN)).collect(),
+        style: LineStyle::auto(i),
+    };
+    let mut roughness = vec![iri(|s| s.iri_left_m_per_km, "IRI, left", 0)];
+    if first.segments.iter().any(|s| s.iri_right_m_per_km.is_some()) {
+        roughness.push(iri(|s| s.iri_right_m_per_km, "IRI, right", 1));
+    }
+    roughness.push(iri(|s| s.mri_m_per_km, "MRI", 2));
+    charts.push(Chart {
+        title: "IRI and MRI per segment (ASTM E1926)".into(),
+        y_label: "roughness [m/km]".into(),
+        unit: "m/km".into(),
+        zero_line: None,
+        height_px: 200,
+        data: Data::Stepped {
+            bounds_m: bounds_m.clone(),
+            series: roughness,
+        },
+    });
+    let styles = run_styles(d.runs);
+    for seat in &d.seat_names {
+        let series: Vec<Stepped> = d
+            .runs
+            .iter()
+            .zip(&styles)
+            .filter(|(run, _)| run.segments.len() == first.segments.len())
+            .map(|(run, style)| Stepped {
+                label: run_label(run),
+                values: run
+                    .segments
+                    .iter()
+                    .map(|s| s.seats.iter().find(|x| &x.name == seat).map_or(f64::NAN, |x| x.aw_m_s2))
+                    .collect(),
+                style: *style,
+            })
+            .collect();
+        charts.push(Chart {
+            title: format!("{seat}: a_w per segment (ISO 2631-1)"),
+            y_label: "a_w [m/s²]".into(),
+            unit: "m/s²".into(),
+            zero_line: None,
+            height_px: 200,
+            data: Data::Stepped {
+                bounds_m: bounds_m.clone(),
+                series,
+            },
+        });
+    }
+    charts
+}
+
+/// What the runs' styles encode, in words: the colour family per speed and the dash pattern per
+/// contact model of [`LineStyle::grid`]; `None` for automatic styles.
+fn style_key(runs: &[Ride]) -> Option<String> {
+    const FAMILY: [&str; 5] = ["blue", "orange", "green", "purple", "red"];
+    let mut speeds: Vec<f64> = Vec::new();
+    let mut contacts: Vec<&str> = Vec::new();
+    for run in runs {
+        if !speeds.contains(&run.speed_kmh) {
+            speeds.push(run.speed_kmh);
+        }
+        if !contacts.contains(&run.contact.name()) {
+            contacts.push(run.contact.name());
+        }
+    }
+    if speeds.len() > FAMILY.len() || contacts.len() > Dash::ALL.len() {
+        return None;
+    }
+    let colours: Vec<String> = speeds
+        .iter()
+        .zip(FAMILY)
+        .map(|(s, f)| format!("{f} {s} km/h"))
+        .collect();
+    let dashes: Vec<String> = contacts
+        .iter()
+        .zip(Dash::ALL)
+        .map(|(c, dash)| format!("{} {c}", dash.name()))
+        .collect();
+    Some(format!(
+        "Colour: speed ({}); line: contact model ({}). Drag across a chart to zoom (all charts along the \
+         road follow), double-click to zoom out; hover to read the values; click a legend entry to hide or show \
+         its series.",
+        colours.join(", "),
+        dashes.join(", ")
+    ))
 }
 
 /// Seat acceleration per unit road displacement at each wheel.
@@ -396,17 +495,201 @@ fn comfort_against_speed(d: &ReportData, figures: &mut Figures) -> Result<(), Er
 
 /// A heading and its table; a table of more than [`COLLAPSE_ROWS`] rows inside a collapsed
 /// `<details>` whose summary says how many rows it has.
-fn section(title: &str, head: &[&str], rows: &[Vec<String>]) -> String {
+/// A result table, collapsed in a `<details>` element (open when it has at most
+/// [`COLLAPSE_ROWS`] rows and `open_short`), with a button that saves it as CSV from the page.
+fn section(title: &str, head: &[&str], rows: &[Vec<String>], open_short: bool) -> String {
     let t = table(head, rows);
-    if rows.len() > COLLAPSE_ROWS {
-        format!(
-            "\n<h2>{}</h2>\n<details><summary>{} rows (select to show)</summary>\n{t}\n</details>\n",
-            escape(title),
-            rows.len()
-        )
+    let file = format!("{}.csv", title.to_lowercase().replace(' ', "-"));
+    format!(
+        "\n<details class=\"table\"{}><summary>{} — {} row{}</summary>\n<button type=\"button\" data-file=\"{}\" \
+         onclick=\"ridelabCsv(this)\">save as CSV</button>\n{t}\n</details>\n",
+        if open_short && rows.len() <= COLLAPSE_ROWS {
+            " open"
+        } else {
+            ""
+        },
+        escape(title),
+        rows.len(),
+        if rows.len() == 1 { "" } else { "s" },
+        escape(&file)
+    )
+}
+
+/// The verdict at the top of the report, in words and numbers: per seat the ISO 2631-1 comfort
+/// reaction (Annex C) and a_w in every run, the worst run; the health guidance (Annex B) where
+/// it is not "below the caution zone"; the worst road segments; the tyres that left the road and
+/// the stops that were reached.
+fn verdict(d: &ReportData) -> String {
+    let mut out = String::from("\n<section class=\"verdict\"><h2>Verdict</h2>\n");
+    let runs = d.runs;
+    // Runs × seats: a_w and the Annex C reaction.
+    if !d.seat_names.is_empty() && !runs.is_empty() {
+        out += "<table class=\"verdict\"><thead><tr><th>run</th>";
+        for seat in &d.seat_names {
+            let _ = write!(out, "<th>{}: a_w, comfort (Annex C)</th>", escape(seat));
+        }
+        out += "</tr></thead><tbody>";
+        for run in runs {
+            let _ = write!(out, "<tr><td>{}</td>", escape(&run_label(run)));
+            for seat in &d.seat_names {
+                let cell = run.seats.iter().find(|x| &x.name == seat).map_or("-".to_string(), |x| {
+                    format!(
+                        "{} m/s², <span class=\"label\">{}</span>",
+                        super::rows::num(x.comfort.aw_m_s2, 3),
+                        escape(x.comfort.comfort_label)
+                    )
+                });
+                let _ = write!(out, "<td>{cell}</td>");
+            }
+            out += "</tr>";
+        }
+        out += "</tbody></table>\n<ul>\n";
+        for seat in &d.seat_names {
+            let worst = runs
+                .iter()
+                .filter_map(|run| run.seats.iter().find(|x| &x.name == seat).map(|x| (run, x)))
+                .max_by(|a, b| a.1.comfort.aw_m_s2.total_cmp(&b.1.comfort.aw_m_s2));
+            if let Some((run, x)) = worst {
+                let _ = writeln!(
+                    out,
+                    "<li><b>{}</b>: worst at {}: a_w {} m/s², <i>{}</i> (ISO 2631-1 Annex C); VDV {} m/s^1.75, MTVV {} m/s².</li>",
+                    escape(seat),
+                    escape(&run_label(run)),
+                    super::rows::num(x.comfort.aw_m_s2, 3),
+                    escape(x.comfort.comfort_label),
+                    super::rows::num(x.comfort.vdv_m_s175, 3),
+                    super::rows::num(x.comfort.mtvv_m_s2, 3)
+                );
+            }
+        }
+        // Health guidance, Annex B, for the ride's own duration.
+        let mut zones = Vec::new();
+        for run in runs {
+            for x in &run.seats {
+                if let Some(h) = &x.comfort.health_zone {
+                    let worst = [Some(h.b1), Some(h.b2), h.vdv]
+                        .into_iter()
+                        .flatten()
+                        .max_by_key(|z| match z {
+                            crate::comfort::assess::Zone::Below => 0,
+                            crate::comfort::assess::Zone::Within => 1,
+                            crate::comfort::assess::Zone::Above => 2,
+                        });
+                    if let Some(z) = worst.filter(|z| *z != crate::comfort::assess::Zone::Below) {
+                        zones.push(format!(
+                            "{}, {}: {} the caution zone",
+                            x.name,
+                            run_label(run),
+                            z.as_str()
+                        ));
+                    }
+                }
+            }
+        }
+        let _ = writeln!(
+            out,
+            "<li>Health (ISO 2631-1 Annex B, a daily exposure as long as the ride): {}.</li>",
+            if zones.is_empty() {
+                "below the caution zone for every seat in every run".to_string()
+            } else {
+                escape(&zones.join("; "))
+            }
+        );
     } else {
-        format!("\n<h2>{}</h2>\n{t}\n", escape(title))
+        out += "<ul>\n";
     }
+    // The worst segments by the first seat's a_w in the run where it is largest.
+    if let Some(seat) = d.seat_names.first() {
+        let mut all: Vec<(f64, &crate::ride::SegmentResult, &Ride)> = runs
+            .iter()
+            .flat_map(|run| {
+                run.segments
+                    .iter()
+                    .filter_map(move |sg| sg.seats.iter().find(|x| &x.name == seat).map(|x| (x.aw_m_s2, sg, run)))
+            })
+            .filter(|(aw, _, _)| aw.is_finite())
+            .collect();
+        all.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let mut seen: Vec<f64> = Vec::new();
+        let mut worst = Vec::new();
+        for (aw, sg, run) in all {
+            if seen.contains(&sg.start_m) {
+                continue;
+            }
+            seen.push(sg.start_m);
+            worst.push(format!(
+                "{:.1}–{:.1} m: a_w {} m/s² ({}){}",
+                sg.start_m,
+                sg.end_m,
+                super::rows::num(aw, 3),
+                run_label(run),
+                sg.iri_left_m_per_km.map_or(String::new(), |iri| format!(
+                    ", IRI left {} m/km",
+                    super::rows::num(iri, 3)
+                ))
+            ));
+            if worst.len() == 3 {
+                break;
+            }
+        }
+        if !worst.is_empty() {
+            let _ = writeln!(
+                out,
+                "<li>Worst road segments for the {}: {}.</li>",
+                escape(seat),
+                escape(&worst.join("; "))
+            );
+        }
+    }
+    // Tyres and stops.
+    let mut contact = Vec::new();
+    for run in runs {
+        for t in &run.tyres {
+            match &t.contact {
+                Some(c) if c.lift_offs > 0 => contact.push(format!(
+                    "{} lifted off {} time{} ({} s airborne, longest {} s) at {}",
+                    t.wheel,
+                    c.lift_offs,
+                    if c.lift_offs == 1 { "" } else { "s" },
+                    super::rows::num(c.airborne_s, 3),
+                    super::rows::num(c.longest_flight_s, 3),
+                    run_label(run)
+                )),
+                None if t.lost_contact => contact.push(format!(
+                    "{} would pull on the road (least total force {} N) at {}: the linear model cannot lift off",
+                    t.wheel,
+                    super::rows::num(t.min_total_force_n, 4),
+                    run_label(run)
+                )),
+                _ => {}
+            }
+        }
+        for st in &run.stops {
+            if st.engagements > 0 {
+                contact.push(format!(
+                    "{} {} stop engaged {} time{} ({} s, peak {} kN) at {}",
+                    st.element,
+                    st.side,
+                    st.engagements,
+                    if st.engagements == 1 { "" } else { "s" },
+                    super::rows::num(st.engaged_s, 3),
+                    super::rows::num(st.peak_force_n / 1e3, 3),
+                    run_label(run)
+                ));
+            }
+        }
+    }
+    let _ = writeln!(
+        out,
+        "<li>Tyres and stops: {}.</li>",
+        if contact.is_empty() {
+            "every tyre stayed on the road and no stop was reached in any run".to_string()
+        } else {
+            escape(&contact.join("; "))
+        }
+    );
+    out += "</ul></section>\n";
+    out
 }
 
 fn table(head: &[&str], rows: &[Vec<String>]) -> String {
@@ -475,7 +758,10 @@ body{{font-family:sans-serif;margin:2em auto;max-width:1040px;color:#222}}\
 table{{border-collapse:collapse;margin:0.5em 0 1.5em;font-size:0.85em}}\
 th,td{{border:1px solid #bbb;padding:2px 6px;text-align:right}}th{{background:#eee}}\
 td:nth-child(-n+2){{text-align:left}}figure{{margin:1em 0}}figcaption{{font-weight:bold;margin-bottom:0.3em}}\
-svg{{max-width:100%;height:auto}}details{{margin:0.5em 0 1.5em}}summary{{cursor:pointer;color:#333}}</style></head>\n<body data-plots-rendered=\"pending\" data-errors=\"0\">\n",
+svg{{max-width:100%;height:auto}}details{{margin:0.5em 0 1em}}summary{{cursor:pointer;color:#333;font-weight:bold}}\
+details.table button{{margin:0.3em 0;font-size:0.8em}}p.key{{font-size:0.85em;color:#444;margin:0.2em 0 0.6em}}\
+div.chart{{margin:0.4em 0 1.2em}}section.verdict{{border:1px solid #bbb;background:#fafafa;padding:0.2em 1em 0.6em;margin:1em 0}}\
+table.verdict td{{text-align:center}}table.verdict td:first-child{{text-align:left}}span.label{{font-style:italic;color:#444}}</style></head>\n<body data-plots-rendered=\"pending\" data-errors=\"0\">\n",
         escape(&title)
     );
     let _ = write!(
@@ -508,15 +794,35 @@ weighting, VDV, MTVV τ = 1 s, Annex C labels); tyre forces about the static loa
             let _ = writeln!(html, "<p>Road IRI (ASTM E1926): not available: {}.</p>", escape(reason));
         }
     }
-    // The figures first, then the tables; a figure that could not be made says why.
+    // The verdict, the figures, then the tables; a figure that could not be made says why.
+    html += &verdict(r);
+    html += "\n<h2>Figures</h2>\n";
+    let mut chart_id = 0;
     for (caption, figure) in figures {
         let _ = match figure {
-            Ok(svg) => write!(
+            Ok(Content::Svg(svg)) => write!(
                 html,
                 "\n<figure class=\"plot\"><figcaption>{}</figcaption>\n{}\n</figure>\n",
                 escape(caption),
                 svg
             ),
+            Ok(Content::Charts { key, charts }) => {
+                let mut body = String::new();
+                if let Some(key) = key {
+                    let _ = writeln!(body, "<p class=\"key\">{}</p>", escape(key));
+                }
+                for chart in charts {
+                    body += &chart_html(chart_id, chart);
+                    body += "\n";
+                    chart_id += 1;
+                }
+                write!(
+                    html,
+                    "\n<figure class=\"plot interactive\"><figcaption>{}</figcaption>\n{}</figure>\n",
+                    escape(caption),
+                    body
+                )
+            }
             Err(reason) => write!(
                 html,
                 "\n<figure class=\"unavailable\"><figcaption>{}</figcaption>\n<p>not available: {}</p>\n</figure>\n",
@@ -525,6 +831,7 @@ weighting, VDV, MTVV τ = 1 s, Annex C labels); tyre forces about the static loa
             ),
         };
     }
+    html += "\n<h2>Tables</h2>\n";
     for t in &merged {
         // Axles are shown when one holds more than one wheel; other tables when they have rows.
         let show = match t.title {
@@ -532,9 +839,10 @@ weighting, VDV, MTVV τ = 1 s, Annex C labels); tyre forces about the static loa
             _ => !t.rows.is_empty(),
         };
         if show {
-            html += &section(t.title, &t.labels(), &t.rows);
+            html += &section(t.title, &t.labels(), &t.rows, false);
         }
     }
+    html += &super::interactive::runtime();
     html += "\n<script>\nwindow.addEventListener('error',function(){var b=document.body;b.dataset.errors=String(Number(b.dataset.errors)+1);});\n\
 window.addEventListener('load',function(){var n=0;document.querySelectorAll('figure.plot svg').forEach(function(s){var r=s.getBoundingClientRect();if(r.width>0&&r.height>0&&s.querySelector('polyline,path,line')){n++;}});document.body.dataset.plotsRendered=String(n);document.body.dataset.plotsExpected=String(document.querySelectorAll('figure.plot').length);});\n</script>\n</body></html>\n";
     html

@@ -6,6 +6,8 @@
 pub(crate) mod data;
 #[cfg(feature = "plots")]
 pub mod html;
+#[cfg(feature = "plots")]
+pub(crate) mod interactive;
 pub mod output;
 #[cfg(feature = "plots")]
 pub mod plot;

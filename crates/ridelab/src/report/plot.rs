@@ -52,6 +52,16 @@ impl Dash {
     /// The patterns in the order the automatic styles use them.
     pub const ALL: [Dash; 4] = [Dash::Solid, Dash::Dashed, Dash::Dotted, Dash::DashDot];
 
+    /// The pattern's name, for a legend in words.
+    pub fn name(self) -> &'static str {
+        match self {
+            Dash::Solid => "solid",
+            Dash::Dashed => "dashed",
+            Dash::Dotted => "dotted",
+            Dash::DashDot => "dash-dotted",
+        }
+    }
+
     /// The SVG `stroke-dasharray` value, `None` for a solid line.
     pub fn dasharray(self) -> Option<&'static str> {
         match self {

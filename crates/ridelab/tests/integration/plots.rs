@@ -402,48 +402,55 @@ fn report_shows_figures_first_and_collapses_long_tables() {
     .unwrap();
     // The browser test's hooks.
     assert!(html.contains("data-plots-rendered=\"pending\"") && html.contains("data-errors=\"0\""));
-    assert!(html.matches("<figure class=\"plot\">").count() >= 6);
+    assert!(html.matches("<figure class=\"plot\">").count() >= 3);
+    assert!(html.matches("<figure class=\"plot interactive\">").count() >= 3);
     assert!(!html.contains("src=\"http") && !html.contains("href=\"http"));
-    // Figures come first: the first figure before the first table, no figure after a table.
-    let first_table = html.find("<table").unwrap();
-    assert!(html.find("<figure").unwrap() < first_table);
-    assert!(html.rfind("<figure").unwrap() < first_table);
-    // Every table of more than 20 rows is inside a collapsed <details> whose summary gives the
-    // count; the 9 × 20 = 180-row segment table is one of them.
-    let mut collapsed = Vec::new();
-    for (at, _) in html.match_indices("<table") {
+    // The verdict first, then the figures, then the tables.
+    let verdict = html.find("<section class=\"verdict\">").unwrap();
+    let tables = html.find("<h2>Tables</h2>").unwrap();
+    assert!(verdict < html.find("<figure").unwrap());
+    assert!(html.rfind("<figure").unwrap() < tables);
+    let v = &html[verdict..html[verdict..].find("</section>").unwrap() + verdict];
+    assert_eq!(v.matches("<tr><td>").count(), 9, "a row per run");
+    assert!(v.contains("worst at") && v.contains("Health (ISO 2631-1 Annex B") && v.contains("Worst road segments"));
+    // Every result table is collapsed in a <details> whose summary gives its row count, with a
+    // button that saves it as CSV; the 9 × 20 = 180-row segment table is one of them.
+    let mut counts = Vec::new();
+    for (at, _) in html[tables..].match_indices("<table") {
+        let at = at + tables;
         let end = at + html[at..].find("</table>").unwrap();
         let rows = html[at..end].matches("<tr>").count() - 1;
-        let before = &html[..at];
-        let open = before.rfind("<details").map(|d| d as i64).unwrap_or(-1);
-        let close = before.rfind("</details>").map(|d| d as i64).unwrap_or(-1);
-        let inside = open > close;
-        if rows > 20 {
-            assert!(inside, "a table of {rows} rows is not collapsed");
-            let summary = &html[open as usize..at];
-            assert!(
-                !summary.contains(" open") && summary.contains(&format!("{rows} rows")),
-                "{summary}"
-            );
-            collapsed.push(rows);
-        }
+        let open = html[..at].rfind("<details").unwrap();
+        assert!(
+            html[..at].rfind("</details>").is_none_or(|c| c < open),
+            "a table outside <details>"
+        );
+        let summary = &html[open..at];
+        assert!(
+            !summary.contains(" open") && summary.contains(&format!("{rows} row")) && summary.contains("save as CSV"),
+            "{summary}"
+        );
+        counts.push(rows);
     }
-    assert!(collapsed.contains(&180), "{collapsed:?}");
-    // The seat-acceleration figure: 9 runs, 9 styles per panel, legends off the data.
+    assert!(counts.contains(&180), "{counts:?}");
+    // The seat accelerations along the road: interactive, 9 runs in 9 styles.
     let fig = html
-        .split("<figure class=\"plot\">")
-        .find(|f| f.contains("Seat accelerations"))
+        .split("<figure class=\"plot interactive\">")
+        .find(|f| f.contains("Seat accelerations along the road"))
         .unwrap();
     let fig = &fig[..fig.find("</figure>").unwrap()];
-    let svg_text = &fig[fig.find("<svg").unwrap()..];
-    let lines = coloured_lines(svg_text);
-    let mut styles: Vec<(String, String)> = lines
+    assert!(fig.contains("Colour: speed (blue 60 km/h, orange 90 km/h, green 120 km/h); line: contact model"));
+    let start = fig.find("<script type=\"application/json\"").unwrap();
+    let json = &fig[fig[start..].find('>').unwrap() + start + 1..fig.find("</script>").unwrap()];
+    let spec: serde_json::Value = serde_json::from_str(json).unwrap();
+    let series = spec["series"].as_array().unwrap();
+    assert_eq!(series.len(), 9);
+    let mut styles: Vec<String> = series
         .iter()
-        .filter(|l| l.points.len() > 20)
-        .map(|l| (l.stroke.clone(), l.dash.clone()))
+        .map(|s| format!("{} {}", s["colour"], s["dash"]))
         .collect();
     styles.sort();
     styles.dedup();
     assert_eq!(styles.len(), 9, "{styles:?}");
-    assert_texts_readable(svg_text);
+    assert_eq!(spec["unit"], "m/s²");
 }

@@ -1,0 +1,169 @@
+// ridelab report: the interactive charts along the road (report/interactive.rs). Builds every
+// <div class="chart"> from its JSON specification with uPlot, links their distance ranges and
+// cursors, and records on <body> what the browser test checks: data-charts-drawn (charts whose
+// every series drew pixels of its colour), data-hygiene ("ok" or what failed) and, with the
+// address ending in #selftest, data-linked ("ok" when zooming the first chart set the same range
+// on every other).
+(function () {
+  "use strict";
+  var charts = [];
+  var syncing = false;
+
+  function decode(b64) {
+    var bin = atob(b64);
+    var bytes = new Uint8Array(bin.length);
+    for (var i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
+    var f = new Float32Array(bytes.buffer);
+    var out = new Array(f.length);
+    for (var j = 0; j < f.length; j++) out[j] = isNaN(f[j]) ? null : f[j];
+    return out;
+  }
+
+  // Four significant digits and the unit; no "-2.2e-16" for a zero that is not exact.
+  function reading(v, unit) {
+    if (v == null) return "–";
+    var a = Math.abs(v);
+    var s = a < 1e-12 ? "0" : (a >= 1e5 || a < 1e-3) ? v.toExponential(3) : String(Number(v.toPrecision(4)));
+    return s + " " + unit;
+  }
+
+  function build(host) {
+    var spec = JSON.parse(document.getElementById("chart-" + host.dataset.chart).textContent);
+    var x;
+    if (spec.x) {
+      x = spec.x;
+    } else {
+      x = new Array(2 * spec.grid.n);
+      for (var b = 0; b < spec.grid.n; b++) {
+        x[2 * b] = spec.grid.x0 + (b + 0.25) * spec.grid.w;
+        x[2 * b + 1] = spec.grid.x0 + (b + 0.75) * spec.grid.w;
+      }
+    }
+    var data = [x];
+    var series = [{ label: "distance", value: function (u, v) { return v == null ? "–" : v.toFixed(2) + " m"; } }];
+    spec.series.forEach(function (s) {
+      data.push(decode(s.data));
+      series.push({
+        label: s.label,
+        stroke: s.colour,
+        dash: s.dash,
+        width: 1.5,
+        spanGaps: true,
+        points: { show: false },
+        paths: spec.stepped ? uPlot.paths.stepped({ align: 1 }) : undefined,
+        value: function (u, v) { return reading(v, spec.unit); }
+      });
+    });
+    if (spec.zero) {
+      data.push(x.map(function () { return 0; }));
+      series.push({ label: spec.zero, stroke: "#777", dash: [5, 4], width: 1, points: { show: false },
+        value: function () { return "0 " + spec.unit; } });
+    }
+    var opts = {
+      title: spec.title,
+      width: Math.max(300, Math.min(1000, host.clientWidth || 1000)),
+      height: spec.height,
+      cursor: { sync: { key: "ridelab-road" }, drag: { x: true, y: false } },
+      scales: { x: { time: false } },
+      axes: [{ label: "distance [m]" }, { label: spec.ylabel, size: 72 }],
+      series: series,
+      hooks: {
+        setScale: [function (u, key) {
+          if (key !== "x" || syncing) return;
+          syncing = true;
+          charts.forEach(function (c) {
+            if (c !== u) c.setScale("x", { min: u.scales.x.min, max: u.scales.x.max });
+          });
+          syncing = false;
+        }]
+      }
+    };
+    var chart = new uPlot(opts, data, host);
+    chart.ridelabSpec = spec;
+    charts.push(chart);
+  }
+
+  // Pixels of the canvas within 40 (summed over red, green, blue) of each data series' colour.
+  function drawn(chart) {
+    var c = chart.ctx.canvas;
+    var img = chart.ctx.getImageData(0, 0, c.width, c.height).data;
+    return chart.ridelabSpec.series.map(function (s) {
+      var m = /rgb\((\d+),(\d+),(\d+)\)/.exec(s.colour);
+      var r = +m[1], g = +m[2], b = +m[3], n = 0;
+      for (var p = 0; p < img.length; p += 4) {
+        if (img[p + 3] > 200 && Math.abs(img[p] - r) + Math.abs(img[p + 1] - g) + Math.abs(img[p + 2] - b) <= 40) n++;
+      }
+      return n;
+    });
+  }
+
+  function check() {
+    var complete = 0, problems = [];
+    charts.forEach(function (chart, ci) {
+      var own = drawn(chart);
+      if (own.length > 0 && own.every(function (n) { return n > 0; })) complete++;
+      else problems.push("chart " + ci + " series pixels " + own.join(","));
+      var colours = chart.ridelabSpec.series.map(function (s) { return s.colour; });
+      colours.forEach(function (col, i) {
+        if (colours.indexOf(col) !== i) problems.push("chart " + ci + " repeats colour " + col);
+      });
+      var legend = chart.root.querySelector(".u-legend");
+      var over = chart.root.querySelector(".u-over");
+      if (legend && over) {
+        var a = legend.getBoundingClientRect(), o = over.getBoundingClientRect();
+        var overlap = a.left < o.right && a.right > o.left && a.top < o.bottom && a.bottom > o.top;
+        if (overlap) problems.push("chart " + ci + " legend over the plotted area");
+      }
+      chart.root.parentNode.dataset.seriesDrawn = own.join(",");
+    });
+    document.body.dataset.chartsDrawn = String(complete);
+    document.body.dataset.hygiene = problems.length ? problems.join("; ") : "ok";
+    if (location.hash === "#selftest" && charts.length > 0) {
+      var first = charts[0];
+      var lo = first.scales.x.min, hi = first.scales.x.max;
+      var m0 = lo + 0.4 * (hi - lo), m1 = lo + 0.45 * (hi - lo);
+      first.setScale("x", { min: m0, max: m1 });
+      // uPlot commits a new scale with its next redraw.
+      setTimeout(function () {
+        var tol = 1e-9 * Math.max(1, Math.abs(hi));
+        var followed = charts.filter(function (c) {
+          return Math.abs(c.scales.x.min - m0) <= tol && Math.abs(c.scales.x.max - m1) <= tol;
+        }).length;
+        document.body.dataset.linked = followed === charts.length ? "ok" : "followed " + followed + " of " + charts.length;
+        document.body.dataset.linkedRange = m0.toFixed(3) + "," + m1.toFixed(3);
+      }, 50);
+    }
+  }
+
+  window.addEventListener("load", function () {
+    try {
+      document.querySelectorAll("div.chart[data-chart]").forEach(build);
+      // uPlot draws on the next animation frame.
+      requestAnimationFrame(function () { setTimeout(check, 0); });
+    } catch (e) {
+      document.body.dataset.chartError = String(e);
+      throw e;
+    }
+  });
+
+  // Each table's rows as CSV, from the page (no network): the button before the table.
+  window.ridelabCsv = function (button) {
+    var table = button.parentNode.querySelector("table");
+    var lines = [];
+    table.querySelectorAll("tr").forEach(function (tr) {
+      var cells = [];
+      tr.querySelectorAll("th,td").forEach(function (c) {
+        var t = c.textContent;
+        cells.push(/[",\n]/.test(t) ? '"' + t.replace(/"/g, '""') + '"' : t);
+      });
+      lines.push(cells.join(","));
+    });
+    var blob = new Blob([lines.join("\n") + "\n"], { type: "text/csv" });
+    var a = document.createElement("a");
+    a.href = URL.createObjectURL(blob);
+    a.download = button.dataset.file;
+    document.body.appendChild(a);
+    a.click();
+    a.remove();
+  };
+})();
