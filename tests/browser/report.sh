@@ -107,5 +107,31 @@ fi
 timeout 120 chromium "${flags[@]}" --hide-scrollbars --window-size=1100,5000 --screenshot="$out/report.png" "$url" \
     >>"$out/chromium.log" 2>&1
 [ -s "$out/report.png" ] || { echo "report.sh: no screenshot" >&2; exit 1; }
+# The batch report (`ridelab report`) of a small batch: every chart draws every series.
+cat >"$out/batch.toml" <<'TOML'
+vehicles = ["planar-12dof-iso5982"]
+speeds_kmh = [60, 90]
+contacts = ["point", "cams"]
+[[synthetic]]
+class = "C"
+count = 8
+length_m = 100
+spacing_m = 0.025
+seed = 5
+TOML
+rm -rf "$out/batch"
+"$bin" batch "$out/batch.toml" --out "$out/batch" >"$out/batch.txt" 2>&1
+"$bin" report "$out/batch" --out "$out/batch-report.html" 2>>"$out/batch.txt"
+batch_charts=$(grep -o '<div class="chart" data-chart="[0-9]*"' "$out/batch-report.html" | wc -l)
+burl="file://$(cd "$out" && pwd)/batch-report.html"
+timeout 120 chromium "${flags[@]}" --virtual-time-budget=10000 --dump-dom "$burl" >"$out/batch.dom.html" 2>>"$out/chromium.log"
+bdrawn=$(grep -o 'data-charts-drawn="[^"]*"' "$out/batch.dom.html" | head -1)
+bhygiene=$(grep -o 'data-hygiene="[^"]*"' "$out/batch.dom.html" | head -1)
+berrors=$(grep -o 'data-errors="[^"]*"' "$out/batch.dom.html" | head -1)
+if [ "$batch_charts" -lt 4 ] || [ "$bdrawn" != "data-charts-drawn=\"$batch_charts\"" ] \
+    || [ "$bhygiene" != 'data-hygiene="ok"' ] || [ "$berrors" != 'data-errors="0"' ]; then
+    echo "report.sh: batch report: expected $batch_charts charts drawn, hygiene ok, no errors; got $bdrawn $bhygiene $berrors" >&2
+    exit 1
+fi
 size=$(wc -c <"$report")
-echo "report.sh: $expected of $expected static plots rendered, $charts of $charts interactive charts drawn and linked, no errors; $size bytes; screenshot $out/report.png"
+echo "report.sh: $expected of $expected static plots rendered, $charts of $charts interactive charts drawn and linked, no errors; $size bytes; the batch report's $batch_charts charts drawn; screenshot $out/report.png"

@@ -124,6 +124,9 @@ enum Command {
     /// Runs (or resumes) a batch from a TOML manifest: profiles × vehicles × speeds × contact
     /// models → runs, segments and contact-model Δ tables in CSV and Parquet under --out.
     Batch(commands::batch::Args),
+    /// Writes the HTML report of a batch's results folder: distributions of a_w, a_w and the
+    /// contact models' Δ against the road's MRI (interactive), the worst roads, the tables.
+    Report(commands::report::Args),
     /// Prints the continuous state-space matrices (A, B0, B1, C, D0, D1) of a vehicle as JSON.
     Ss(commands::ss::Args),
 }
@@ -174,6 +177,7 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Optimise(a) => commands::optimise::optimise(&a),
         Command::Calibrate(a) => commands::calibrate::calibrate(&a),
         Command::Batch(a) => commands::batch::batch(&a),
+        Command::Report(a) => commands::report::run(&a),
         Command::Ss(a) => commands::ss::run(&a),
     }
 }

@@ -9,6 +9,7 @@ pub mod demo;
 pub mod models;
 pub mod modes;
 pub mod optimise;
+pub mod report;
 pub mod response;
 pub mod ride;
 pub mod road;

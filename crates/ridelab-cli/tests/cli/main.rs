@@ -13,6 +13,7 @@ mod hostile;
 mod models;
 mod modes;
 mod readme;
+mod report;
 mod response;
 mod ride;
 mod road;

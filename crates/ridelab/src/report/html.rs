@@ -11,7 +11,7 @@
 //! browser test (`tests/browser/report.sh`).
 
 use super::data::ReportData;
-use super::interactive::{AlongRoad, Chart, Data, Stepped, chart_html};
+use super::interactive::{Abscissa, AlongRoad, Chart, Data, Stepped, chart_html};
 use super::plot::{Dash, LineStyle, Panel, Series, svg};
 use crate::error::Error;
 use crate::ride::Ride;
@@ -46,8 +46,24 @@ fn run_label(r: &Ride) -> String {
     format!("{} km/h, {}", r.speed_kmh, r.contact.name())
 }
 
-/// Tables longer than this are collapsed in a `<details>` element.
-pub(crate) const COLLAPSE_ROWS: usize = 20;
+/// The report pages' stylesheet.
+pub(crate) const STYLE: &str = "<style>\
+body{font-family:sans-serif;margin:2em auto;max-width:1040px;color:#222}\
+table{border-collapse:collapse;margin:0.5em 0 1.5em;font-size:0.85em}\
+th,td{border:1px solid #bbb;padding:2px 6px;text-align:right}th{background:#eee}\
+td:nth-child(-n+2){text-align:left}figure{margin:1em 0}figcaption{font-weight:bold;margin-bottom:0.3em}\
+svg{max-width:100%;height:auto}details{margin:0.5em 0 1em}summary{cursor:pointer;color:#333;font-weight:bold}\
+details.table button{margin:0.3em 0;font-size:0.8em}p.key{font-size:0.85em;color:#444;margin:0.2em 0 0.6em}\
+div.chart{margin:0.4em 0 1.2em}section.verdict{border:1px solid #bbb;background:#fafafa;padding:0.2em 1em 0.6em;margin:1em 0}\
+table.verdict td{text-align:center}table.verdict td:first-child{text-align:left}span.label{font-style:italic;color:#444}</style>";
+
+/// The page's own checks for the browser test: every script error counted on
+/// `<body data-errors>`, the static figures that rendered (non-zero size, with lines) on
+/// `data-plots-rendered`.
+pub(crate) fn page_checks() -> &'static str {
+    "\n<script>\nwindow.addEventListener('error',function(){var b=document.body;b.dataset.errors=String(Number(b.dataset.errors)+1);});\n\
+window.addEventListener('load',function(){var n=0;document.querySelectorAll('figure.plot svg').forEach(function(s){var r=s.getBoundingClientRect();if(r.width>0&&r.height>0&&s.querySelector('polyline,path,line')){n++;}});document.body.dataset.plotsRendered=String(n);document.body.dataset.plotsExpected=String(document.querySelectorAll('figure.plot').length);});\n</script>\n"
+}
 
 /// One style per run, systematic over speed × contact model: a colour family per speed and a
 /// shade and dash pattern per contact model ([`LineStyle::grid`]); automatic styles when there
@@ -151,6 +167,7 @@ fn road_figures(d: &ReportData, figures: &mut Figures) -> Result<(), Error> {
         })
         .collect();
     let mut charts = vec![Chart {
+        x: Abscissa::along_road(),
         title: format!("{}: elevation", d.road_name),
         y_label: "elevation [mm]".into(),
         unit: "mm".into(),
@@ -211,6 +228,7 @@ fn seat_figures(d: &ReportData, figures: &mut Figures) -> Result<(), Error> {
             st.push(*style);
         }
         history.push(Chart {
+            x: Abscissa::along_road(),
             title: format!("{seat}: acceleration along the road (middle of the wheel base)"),
             y_label: "acceleration [m/s²]".into(),
             unit: "m/s²".into(),
@@ -267,6 +285,7 @@ fn tyre_figure(d: &ReportData, figures: &mut Figures) -> Result<(), Error> {
             continue;
         }
         charts.push(Chart {
+            x: Abscissa::along_road(),
             title: format!("{}: total tyre force along the road (at the wheel)", tyre.wheel),
             y_label: "tyre force [kN]".into(),
             unit: "kN".into(),
@@ -293,6 +312,7 @@ fn tyre_figure(d: &ReportData, figures: &mut Figures) -> Result<(), Error> {
     }
     if !stop_lines.is_empty() {
         charts.push(Chart {
+            x: Abscissa::along_road(),
             title: "stop forces along the road (middle of the wheel base): the stop contacts".into(),
             y_label: "stop force [kN]".into(),
             unit: "kN".into(),
@@ -326,6 +346,7 @@ fn segment_charts(d: &ReportData) -> Vec<Chart> {
     }
     roughness.push(iri(|s| s.mri_m_per_km, "MRI", 2));
     charts.push(Chart {
+        x: Abscissa::along_road(),
         title: "IRI and MRI per segment (ASTM E1926)".into(),
         y_label: "roughness [m/km]".into(),
         unit: "m/km".into(),
@@ -354,6 +375,7 @@ fn segment_charts(d: &ReportData) -> Vec<Chart> {
             })
             .collect();
         charts.push(Chart {
+            x: Abscissa::along_road(),
             title: format!("{seat}: a_w per segment (ISO 2631-1)"),
             y_label: "a_w [m/s²]".into(),
             unit: "m/s²".into(),
@@ -493,21 +515,18 @@ fn comfort_against_speed(d: &ReportData, figures: &mut Figures) -> Result<(), Er
     Ok(())
 }
 
-/// A heading and its table; a table of more than [`COLLAPSE_ROWS`] rows inside a collapsed
-/// `<details>` whose summary says how many rows it has.
-/// A result table, collapsed in a `<details>` element (open when it has at most
-/// [`COLLAPSE_ROWS`] rows and `open_short`), with a button that saves it as CSV from the page.
-fn section(title: &str, head: &[&str], rows: &[Vec<String>], open_short: bool) -> String {
+/// A result table, collapsed in a `<details>` element whose summary gives its row count, with a
+/// button that saves it as CSV from the page (`interactive.js`).
+pub(crate) fn section(title: &str, head: &[&str], rows: &[Vec<String>]) -> String {
     let t = table(head, rows);
-    let file = format!("{}.csv", title.to_lowercase().replace(' ', "-"));
+    let file: String = title
+        .to_lowercase()
+        .chars()
+        .map(|c| if c.is_alphanumeric() { c } else { '-' })
+        .collect();
     format!(
-        "\n<details class=\"table\"{}><summary>{} — {} row{}</summary>\n<button type=\"button\" data-file=\"{}\" \
+        "\n<details class=\"table\"><summary>{} — {} row{}</summary>\n<button type=\"button\" data-file=\"{}.csv\" \
          onclick=\"ridelabCsv(this)\">save as CSV</button>\n{t}\n</details>\n",
-        if open_short && rows.len() <= COLLAPSE_ROWS {
-            " open"
-        } else {
-            ""
-        },
         escape(title),
         rows.len(),
         if rows.len() == 1 { "" } else { "s" },
@@ -753,16 +772,9 @@ fn page(r: &ReportData, figures: &[Figure]) -> String {
     let title = format!("ridelab: {} over {}", r.vehicle_name, r.road_name);
     let _ = write!(
         html,
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{}</title>\n<style>\
-body{{font-family:sans-serif;margin:2em auto;max-width:1040px;color:#222}}\
-table{{border-collapse:collapse;margin:0.5em 0 1.5em;font-size:0.85em}}\
-th,td{{border:1px solid #bbb;padding:2px 6px;text-align:right}}th{{background:#eee}}\
-td:nth-child(-n+2){{text-align:left}}figure{{margin:1em 0}}figcaption{{font-weight:bold;margin-bottom:0.3em}}\
-svg{{max-width:100%;height:auto}}details{{margin:0.5em 0 1em}}summary{{cursor:pointer;color:#333;font-weight:bold}}\
-details.table button{{margin:0.3em 0;font-size:0.8em}}p.key{{font-size:0.85em;color:#444;margin:0.2em 0 0.6em}}\
-div.chart{{margin:0.4em 0 1.2em}}section.verdict{{border:1px solid #bbb;background:#fafafa;padding:0.2em 1em 0.6em;margin:1em 0}}\
-table.verdict td{{text-align:center}}table.verdict td:first-child{{text-align:left}}span.label{{font-style:italic;color:#444}}</style></head>\n<body data-plots-rendered=\"pending\" data-errors=\"0\">\n",
-        escape(&title)
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{}</title>\n{}</head>\n<body data-plots-rendered=\"pending\" data-errors=\"0\">\n",
+        escape(&title),
+        STYLE
     );
     let _ = write!(
         html,
@@ -839,11 +851,11 @@ weighting, VDV, MTVV τ = 1 s, Annex C labels); tyre forces about the static loa
             _ => !t.rows.is_empty(),
         };
         if show {
-            html += &section(t.title, &t.labels(), &t.rows, false);
+            html += &section(t.title, &t.labels(), &t.rows);
         }
     }
     html += &super::interactive::runtime();
-    html += "\n<script>\nwindow.addEventListener('error',function(){var b=document.body;b.dataset.errors=String(Number(b.dataset.errors)+1);});\n\
-window.addEventListener('load',function(){var n=0;document.querySelectorAll('figure.plot svg').forEach(function(s){var r=s.getBoundingClientRect();if(r.width>0&&r.height>0&&s.querySelector('polyline,path,line')){n++;}});document.body.dataset.plotsRendered=String(n);document.body.dataset.plotsExpected=String(document.querySelectorAll('figure.plot').length);});\n</script>\n</body></html>\n";
+    html += page_checks();
+    html += "</body></html>\n";
     html
 }

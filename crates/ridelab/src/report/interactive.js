@@ -1,9 +1,10 @@
 // ridelab report: the interactive charts along the road (report/interactive.rs). Builds every
 // <div class="chart"> from its JSON specification with uPlot, links their distance ranges and
-// cursors, and records on <body> what the browser test checks: data-charts-drawn (charts whose
-// every series drew pixels of its colour), data-hygiene ("ok" or what failed) and, with the
-// address ending in #selftest, data-linked ("ok" when zooming the first chart set the same range
-// on every other).
+// cursors (the charts of one link group: every chart along the road), and records on <body> what
+// the browser test checks: data-charts-drawn (charts whose every series drew pixels of its
+// colour), data-hygiene ("ok" or what failed) and, with the address ending in #selftest,
+// data-linked ("ok" when zooming the first chart along the road set the same range on every
+// other one).
 (function () {
   "use strict";
   var charts = [];
@@ -40,7 +41,10 @@
       }
     }
     var data = [x];
-    var series = [{ label: "distance", value: function (u, v) { return v == null ? "–" : v.toFixed(2) + " m"; } }];
+    var xname = spec.xlabel.replace(/ \[.*\]$/, "");
+    var series = [{ label: xname, value: function (u, v) {
+      return v == null ? "–" : spec.xunit === "m" ? v.toFixed(2) + " m" : reading(v, spec.xunit);
+    } }];
     spec.series.forEach(function (s) {
       data.push(decode(s.data));
       series.push({
@@ -49,8 +53,8 @@
         dash: s.dash,
         width: 1.5,
         spanGaps: true,
-        points: { show: false },
-        paths: spec.stepped ? uPlot.paths.stepped({ align: 1 }) : undefined,
+        points: spec.points ? { show: true, size: 5, width: 1, stroke: s.colour, fill: s.colour } : { show: false },
+        paths: spec.stepped ? uPlot.paths.stepped({ align: 1 }) : spec.points ? function () { return null; } : undefined,
         value: function (u, v) { return reading(v, spec.unit); }
       });
     });
@@ -63,16 +67,16 @@
       title: spec.title,
       width: Math.max(300, Math.min(1000, host.clientWidth || 1000)),
       height: spec.height,
-      cursor: { sync: { key: "ridelab-road" }, drag: { x: true, y: false } },
+      cursor: spec.link ? { sync: { key: "ridelab-" + spec.link }, drag: { x: true, y: false } } : { drag: { x: true, y: false } },
       scales: { x: { time: false } },
-      axes: [{ label: "distance [m]" }, { label: spec.ylabel, size: 72 }],
+      axes: [{ label: spec.xlabel }, { label: spec.ylabel, size: 72 }],
       series: series,
       hooks: {
         setScale: [function (u, key) {
-          if (key !== "x" || syncing) return;
+          if (key !== "x" || syncing || !spec.link) return;
           syncing = true;
           charts.forEach(function (c) {
-            if (c !== u) c.setScale("x", { min: u.scales.x.min, max: u.scales.x.max });
+            if (c !== u && c.ridelabSpec.link === spec.link) c.setScale("x", { min: u.scales.x.min, max: u.scales.x.max });
           });
           syncing = false;
         }]
@@ -118,18 +122,19 @@
     });
     document.body.dataset.chartsDrawn = String(complete);
     document.body.dataset.hygiene = problems.length ? problems.join("; ") : "ok";
-    if (location.hash === "#selftest" && charts.length > 0) {
-      var first = charts[0];
+    var road = charts.filter(function (c) { return c.ridelabSpec.link === "road"; });
+    if (location.hash === "#selftest" && road.length > 0) {
+      var first = road[0];
       var lo = first.scales.x.min, hi = first.scales.x.max;
       var m0 = lo + 0.4 * (hi - lo), m1 = lo + 0.45 * (hi - lo);
       first.setScale("x", { min: m0, max: m1 });
       // uPlot commits a new scale with its next redraw.
       setTimeout(function () {
         var tol = 1e-9 * Math.max(1, Math.abs(hi));
-        var followed = charts.filter(function (c) {
+        var followed = road.filter(function (c) {
           return Math.abs(c.scales.x.min - m0) <= tol && Math.abs(c.scales.x.max - m1) <= tol;
         }).length;
-        document.body.dataset.linked = followed === charts.length ? "ok" : "followed " + followed + " of " + charts.length;
+        document.body.dataset.linked = followed === road.length ? "ok" : "followed " + followed + " of " + road.length;
         document.body.dataset.linkedRange = m0.toFixed(3) + "," + m1.toFixed(3);
       }, 50);
     }

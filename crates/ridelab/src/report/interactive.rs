@@ -71,6 +71,14 @@ pub(crate) enum Data {
         /// The series.
         series: Vec<Stepped>,
     },
+    /// Points, no lines: `series[i].values[k]` at `x[k]` (`x` increasing; the `Stepped` type
+    /// without its last repeated value).
+    Points {
+        /// Abscissae, in the chart's x unit.
+        x: Vec<f64>,
+        /// The series, one value per abscissa (`NaN`: none).
+        series: Vec<Stepped>,
+    },
 }
 
 /// One interactive chart.
@@ -78,6 +86,9 @@ pub(crate) enum Data {
 pub(crate) struct Chart {
     /// Title above the chart.
     pub title: String,
+    /// The x axis: label with unit and the unit alone, and the group of charts zoomed together
+    /// ([`Chart::along_road`] sets the road's).
+    pub x: Abscissa,
     /// y-axis label with its unit, e.g. `acceleration [m/s²]`.
     pub y_label: String,
     /// The unit of the values, for the legend's read-out, e.g. `m/s²`.
@@ -90,12 +101,34 @@ pub(crate) struct Chart {
     pub data: Data,
 }
 
+/// A chart's x axis.
+#[derive(Debug, Clone)]
+pub(crate) struct Abscissa {
+    /// Label with unit, e.g. `distance [m]`.
+    pub label: String,
+    /// Unit, for the read-out.
+    pub unit: String,
+    /// Charts with the same group zoom and move their cursors together; `None`: on its own.
+    pub link: Option<String>,
+}
+
+impl Abscissa {
+    /// Distance along the road, every such chart of the page linked.
+    pub(crate) fn along_road() -> Self {
+        Abscissa {
+            label: "distance [m]".into(),
+            unit: "m".into(),
+            link: Some("road".into()),
+        }
+    }
+}
+
 impl Chart {
     /// Number of series drawn from data (the zero line not counted).
     pub(crate) fn n_series(&self) -> usize {
         match &self.data {
             Data::AlongRoad(s) => s.len(),
-            Data::Stepped { series, .. } => series.len(),
+            Data::Stepped { series, .. } | Data::Points { series, .. } => series.len(),
         }
     }
 }
@@ -178,6 +211,9 @@ fn spec(chart: &Chart) -> serde_json::Value {
     let series = |label: &str, style: &LineStyle, data: String| serde_json::json!({"label": label, "colour": css_colour(style), "dash": dash(style), "data": data});
     let mut v = serde_json::json!({
         "title": chart.title,
+        "xlabel": chart.x.label,
+        "xunit": chart.x.unit,
+        "link": chart.x.link,
         "ylabel": chart.y_label,
         "unit": chart.unit,
         "height": chart.height_px,
@@ -207,6 +243,20 @@ fn spec(chart: &Chart) -> serde_json::Value {
                         .chain(s.values.last())
                         .map(|x| x.is_finite().then_some(*x));
                     series(&s.label, &s.style, encode(values))
+                })
+                .collect();
+        }
+        Data::Points { x, series: all } => {
+            v["x"] = x.clone().into();
+            v["points"] = true.into();
+            v["series"] = all
+                .iter()
+                .map(|s| {
+                    series(
+                        &s.label,
+                        &s.style,
+                        encode(s.values.iter().map(|x| x.is_finite().then_some(*x))),
+                    )
                 })
                 .collect();
         }
@@ -308,6 +358,7 @@ mod tests {
     fn the_specification_carries_the_values_as_f32() {
         let chart = Chart {
             title: "t</script>".into(),
+            x: Abscissa::along_road(),
             y_label: "y [m]".into(),
             unit: "m".into(),
             zero_line: None,

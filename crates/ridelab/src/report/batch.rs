@@ -1,0 +1,635 @@
+//! The report of a batch (`ridelab report RESULTS`): one self-contained HTML page from the
+//! tables `ridelab batch` writes (`runs.csv`, `deltas.csv`, and the job files under `runs/`), so
+//! a study over thousands of profiles gets a report as a single ride does.
+//!
+//! What it shows, for each vehicle: a summary first — per seat and run kind (speed × contact
+//! model) the median, 95th percentile and largest a_w over the roads with the ISO 2631-1 Annex C
+//! reaction of the median, and the mean contact-model Δ of a_w and of each tyre's dynamic force
+//! σ; then interactive charts (`report/interactive.rs`): the distribution of each seat's a_w per
+//! run kind, each seat's a_w against the road's MRI, and the Δ of the enveloping contact models
+//! against MRI (the charts against MRI zoom together); then the worst roads (largest a_w of the
+//! first seat at the highest speed with the reference contact model), each with its job file;
+//! then the tables, collapsed, each saved as CSV from the page.
+//!
+//! Nothing is recomputed: the values are the batch's own. A road's ride report needs its profile
+//! and recorded series, which a batch does not keep: rerun `ridelab ride` on the road for it.
+
+use super::html::escape;
+use super::interactive::{Abscissa, Chart, Data, Stepped, chart_html};
+use super::plot::LineStyle;
+use crate::error::Error;
+use std::fmt::Write;
+use std::path::Path;
+
+/// A CSV table read whole: header and text cells.
+#[derive(Debug, Clone, Default)]
+pub struct Table {
+    /// Column names.
+    pub columns: Vec<String>,
+    /// Rows, one cell per column.
+    pub rows: Vec<Vec<String>>,
+}
+
+impl Table {
+    /// Reads `path` (a header row, then rows of as many cells), refusing a file that is not one.
+    pub fn read_csv(path: &Path) -> Result<Self, Error> {
+        let mut reader = csv::ReaderBuilder::new()
+            .flexible(false)
+            .from_path(path)
+            .map_err(|e| Error::io(path.display(), std::io::Error::other(e.to_string())))?;
+        let columns = reader
+            .headers()
+            .map_err(|e| Error::InvalidRequest(format!("{}: {e}", path.display())))?
+            .iter()
+            .map(str::to_string)
+            .collect();
+        let mut rows = Vec::new();
+        for (i, record) in reader.records().enumerate() {
+            let record =
+                record.map_err(|e| Error::InvalidRequest(format!("{}: row {}: {e}", path.display(), i + 2)))?;
+            rows.push(record.iter().map(str::to_string).collect());
+        }
+        Ok(Table { columns, rows })
+    }
+
+    /// The index of column `name`.
+    pub fn column(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c == name)
+    }
+
+    /// Cell `(row, column)` as a number (`NaN` when empty or not a number).
+    fn number(&self, row: usize, column: usize) -> f64 {
+        self.rows[row][column].trim().parse().unwrap_or(f64::NAN)
+    }
+}
+
+/// A batch's results as `ridelab batch` wrote them under one folder.
+#[derive(Debug, Clone)]
+pub struct BatchResults {
+    /// The folder, as given (for the title and the links to the job files).
+    pub folder: String,
+    /// `runs.csv`: a row per road × vehicle × speed × contact model.
+    pub runs: Table,
+    /// `deltas.csv`: the contact models' Δ against the reference, when written.
+    pub deltas: Option<Table>,
+    /// `(road, job file relative to the folder)` from the job files under `runs/`.
+    pub job_files: Vec<(String, String)>,
+}
+
+/// The columns a batch's `runs.csv` must have.
+const REQUIRED: [&str; 5] = ["road", "vehicle", "speed_kmh", "contact", "mri_m_per_km"];
+
+/// Reads a batch's results from `folder` (`runs.csv`; `deltas.csv` and `runs/*.json` when there),
+/// refusing a folder without `runs.csv` or a `runs.csv` without the batch's columns.
+pub fn read_batch(folder: &Path) -> Result<BatchResults, Error> {
+    let runs_path = folder.join("runs.csv");
+    if !runs_path.is_file() {
+        return Err(Error::InvalidRequest(format!(
+            "{}: no runs.csv here; `ridelab report` reads the folder `ridelab batch --out` wrote",
+            folder.display()
+        )));
+    }
+    let runs = Table::read_csv(&runs_path)?;
+    let missing: Vec<&str> = REQUIRED.iter().copied().filter(|c| runs.column(c).is_none()).collect();
+    if !missing.is_empty() {
+        return Err(Error::InvalidRequest(format!(
+            "{}: not a batch's runs table: no column {}",
+            runs_path.display(),
+            missing.join(", ")
+        )));
+    }
+    if runs.rows.is_empty() {
+        return Err(Error::InvalidRequest(format!("{}: no runs", runs_path.display())));
+    }
+    let deltas_path = folder.join("deltas.csv");
+    let deltas = if deltas_path.is_file() {
+        Some(Table::read_csv(&deltas_path)?)
+    } else {
+        None
+    };
+    // A job file's key starts with its road's name and the profile's hash: `road [hash] | …`.
+    let mut job_files = Vec::new();
+    if let Ok(entries) = std::fs::read_dir(folder.join("runs")) {
+        let mut names: Vec<String> = entries
+            .flatten()
+            .filter_map(|e| e.file_name().into_string().ok())
+            .filter(|n| n.ends_with(".json"))
+            .collect();
+        names.sort();
+        for name in names {
+            let Ok(text) = std::fs::read_to_string(folder.join("runs").join(&name)) else {
+                continue;
+            };
+            let Ok(doc) = serde_json::from_str::<serde_json::Value>(&text) else {
+                continue;
+            };
+            if let Some(key) = doc["key"].as_str()
+                && let Some(cut) = key.find(" [")
+            {
+                job_files.push((key[..cut].to_string(), format!("runs/{name}")));
+            }
+        }
+    }
+    Ok(BatchResults {
+        folder: folder.display().to_string(),
+        runs,
+        deltas,
+        job_files,
+    })
+}
+
+/// The `p`-quantile (0–1) of `v` by linear interpolation between order statistics (the
+/// "type 7" of Hyndman & Fan, *Sample quantiles in statistical packages*, 1996; NumPy's default).
+fn quantile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let h = p * (sorted.len() - 1) as f64;
+    let (i, f) = (h.floor() as usize, h - h.floor());
+    if i + 1 < sorted.len() {
+        sorted[i] + f * (sorted[i + 1] - sorted[i])
+    } else {
+        sorted[i]
+    }
+}
+
+/// A run kind: speed and contact model.
+#[derive(Debug, Clone, PartialEq)]
+struct Kind {
+    speed_kmh: f64,
+    contact: String,
+}
+
+impl Kind {
+    fn label(&self) -> String {
+        format!("{} km/h, {}", self.speed_kmh, self.contact)
+    }
+}
+
+/// The distinct values of `f` over `rows`, in order of appearance.
+fn distinct<T: PartialEq + Clone>(rows: impl Iterator<Item = T>) -> Vec<T> {
+    let mut out: Vec<T> = Vec::new();
+    for x in rows {
+        if !out.contains(&x) {
+            out.push(x);
+        }
+    }
+    out
+}
+
+/// The style of a run kind: a colour family per speed, a shade and dash per contact model (as
+/// the ride report's runs).
+fn kind_style(kinds: &[Kind], k: usize) -> LineStyle {
+    let speeds = distinct(kinds.iter().map(|x| x.speed_kmh.to_bits()));
+    let contacts = distinct(kinds.iter().map(|x| x.contact.clone()));
+    let si = speeds
+        .iter()
+        .position(|s| *s == kinds[k].speed_kmh.to_bits())
+        .unwrap_or(0);
+    let ci = contacts.iter().position(|c| *c == kinds[k].contact).unwrap_or(0);
+    LineStyle::grid(si, ci).unwrap_or_else(|| LineStyle::auto(k))
+}
+
+/// Renders the batch report.
+pub fn batch_report(b: &BatchResults) -> Result<String, Error> {
+    let runs = &b.runs;
+    let col = |name: &str| runs.column(name).expect("checked by read_batch");
+    let (c_road, c_vehicle, c_speed, c_contact, c_mri) = (
+        col("road"),
+        col("vehicle"),
+        col("speed_kmh"),
+        col("contact"),
+        col("mri_m_per_km"),
+    );
+    let seats: Vec<String> = runs
+        .columns
+        .iter()
+        .filter_map(|c| c.strip_suffix(".aw_m_s2").map(str::to_string))
+        .collect();
+    let vehicles = distinct(runs.rows.iter().map(|r| r[c_vehicle].clone()));
+    let roads = distinct(runs.rows.iter().map(|r| r[c_road].clone()));
+    let mut html = String::new();
+    let title = format!("ridelab batch: {}", b.folder);
+    let _ = write!(
+        html,
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{}</title>\n{}</head>\n\
+         <body data-plots-rendered=\"0\" data-errors=\"0\">\n<h1>{}</h1>\n<p>{} roads × {} vehicle{} — {} rides \
+         (<code>runs.csv</code>{}). Seat values per ISO 2631-1 (a_w with each seat's weighting, Annex C reactions); \
+         Δ of a contact model against the reference model of the same road and speed.</p>\n",
+        escape(&title),
+        super::html::STYLE,
+        escape(&title),
+        roads.len(),
+        vehicles.len(),
+        if vehicles.len() == 1 { "" } else { "s" },
+        runs.rows.len(),
+        if b.deltas.is_some() {
+            ", <code>deltas.csv</code>"
+        } else {
+            ""
+        }
+    );
+    let mut chart_id = 0;
+    let mut tables = Vec::new();
+    for vehicle in &vehicles {
+        let rows: Vec<usize> = (0..runs.rows.len())
+            .filter(|&i| &runs.rows[i][c_vehicle] == vehicle)
+            .collect();
+        let kinds = distinct(rows.iter().map(|&i| Kind {
+            speed_kmh: runs.number(i, c_speed),
+            contact: runs.rows[i][c_contact].clone(),
+        }));
+        let of_kind = |k: &Kind| -> Vec<usize> {
+            rows.iter()
+                .copied()
+                .filter(|&i| runs.number(i, c_speed) == k.speed_kmh && runs.rows[i][c_contact] == k.contact)
+                .collect()
+        };
+        let _ = write!(
+            html,
+            "\n<h2>{}</h2>\n<section class=\"verdict\"><h3>Summary</h3>\n",
+            escape(vehicle)
+        );
+        // Per seat and kind: median, 95th percentile and largest a_w.
+        let mut summary = vec![];
+        for seat in &seats {
+            let c = col(&format!("{seat}.aw_m_s2"));
+            for k in &kinds {
+                let mut v: Vec<f64> = of_kind(k)
+                    .iter()
+                    .map(|&i| runs.number(i, c))
+                    .filter(|x| x.is_finite())
+                    .collect();
+                v.sort_by(f64::total_cmp);
+                let median = quantile(&v, 0.5);
+                summary.push(vec![
+                    seat.clone(),
+                    k.label(),
+                    v.len().to_string(),
+                    super::rows::num(median, 3),
+                    super::rows::num(quantile(&v, 0.95), 3),
+                    super::rows::num(v.last().copied().unwrap_or(f64::NAN), 3),
+                    if median.is_finite() {
+                        crate::comfort::assess::comfort_labels(median).1.to_string()
+                    } else {
+                        "-".into()
+                    },
+                ]);
+            }
+        }
+        let head = [
+            "seat",
+            "run",
+            "roads",
+            "median a_w [m/s²]",
+            "95th percentile a_w [m/s²]",
+            "largest a_w [m/s²]",
+            "comfort of the median (Annex C)",
+        ];
+        html += &plain_table(&head, &summary);
+        // The contact models' mean Δ.
+        if let Some(deltas) = &b.deltas {
+            let dv = deltas.column("vehicle");
+            let (ds, dc) = (deltas.column("speed_kmh"), deltas.column("contact"));
+            let metrics: Vec<(usize, String)> = deltas
+                .columns
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| c.ends_with(".aw_m_s2_pct") || c.ends_with(".dynamic_force_std_n_pct"))
+                .map(|(i, c)| (i, c.trim_start_matches("delta_").trim_end_matches("_pct").to_string()))
+                .collect();
+            if let (Some(dv), Some(ds), Some(dc)) = (dv, ds, dc)
+                && !metrics.is_empty()
+            {
+                let mut rows_d = Vec::new();
+                let dkinds = distinct(
+                    (0..deltas.rows.len())
+                        .filter(|&i| &deltas.rows[i][dv] == vehicle)
+                        .map(|i| Kind {
+                            speed_kmh: deltas.number(i, ds),
+                            contact: deltas.rows[i][dc].clone(),
+                        }),
+                );
+                for k in &dkinds {
+                    let of: Vec<usize> = (0..deltas.rows.len())
+                        .filter(|&i| {
+                            &deltas.rows[i][dv] == vehicle
+                                && deltas.number(i, ds) == k.speed_kmh
+                                && deltas.rows[i][dc] == k.contact
+                        })
+                        .collect();
+                    let mut row = vec![k.label(), of.len().to_string()];
+                    for (c, _) in &metrics {
+                        let v: Vec<f64> = of
+                            .iter()
+                            .map(|&i| deltas.number(i, *c))
+                            .filter(|x| x.is_finite())
+                            .collect();
+                        row.push(super::rows::num(v.iter().sum::<f64>() / v.len().max(1) as f64, 3));
+                    }
+                    rows_d.push(row);
+                }
+                let mut head: Vec<String> = vec!["run".into(), "roads".into()];
+                head.extend(metrics.iter().map(|(_, m)| format!("mean {} [%]", delta_label(m))));
+                let head: Vec<&str> = head.iter().map(String::as_str).collect();
+                html += "<p>The contact models against the reference, mean Δ over the roads:</p>\n";
+                html += &plain_table(&head, &rows_d);
+            }
+        }
+        html += "</section>\n";
+        // Charts: the distribution of each seat's a_w, a_w against MRI, Δ against MRI.
+        let mut charts = Vec::new();
+        for seat in &seats {
+            let c = col(&format!("{seat}.aw_m_s2"));
+            let all: Vec<f64> = rows
+                .iter()
+                .map(|&i| runs.number(i, c))
+                .filter(|x| x.is_finite())
+                .collect();
+            let (lo, hi) = all
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(*x), b.max(*x)));
+            if !(lo.is_finite() && hi.is_finite()) {
+                continue;
+            }
+            // Bins: Freedman–Diaconis would need the spread of each kind; 30 equal bins over the
+            // whole range keep the kinds comparable.
+            let n_bins = 30usize;
+            let width = ((hi - lo) / n_bins as f64).max(1e-9);
+            let bounds: Vec<f64> = (0..=n_bins).map(|i| lo + i as f64 * width).collect();
+            let series = kinds
+                .iter()
+                .enumerate()
+                .map(|(ki, k)| {
+                    let mut counts = vec![0.0; n_bins];
+                    for &i in &of_kind(k) {
+                        let x = runs.number(i, c);
+                        if x.is_finite() {
+                            counts[(((x - lo) / width) as usize).min(n_bins - 1)] += 1.0;
+                        }
+                    }
+                    Stepped {
+                        label: k.label(),
+                        values: counts,
+                        style: kind_style(&kinds, ki),
+                    }
+                })
+                .collect();
+            charts.push(Chart {
+                title: format!("{seat}: distribution of a_w over the roads"),
+                x: Abscissa {
+                    label: "a_w [m/s²]".into(),
+                    unit: "m/s²".into(),
+                    link: None,
+                },
+                y_label: "roads".into(),
+                unit: "roads".into(),
+                zero_line: None,
+                height_px: 220,
+                data: Data::Stepped {
+                    bounds_m: bounds,
+                    series,
+                },
+            });
+        }
+        // Against MRI: each road once (sorted by MRI), a value per kind.
+        let mut road_mri: Vec<(String, f64)> = distinct(rows.iter().map(|&i| runs.rows[i][c_road].clone()))
+            .into_iter()
+            .map(|r| {
+                let mri = rows
+                    .iter()
+                    .find(|&&i| runs.rows[i][c_road] == r)
+                    .map_or(f64::NAN, |&i| runs.number(i, c_mri));
+                (r, mri)
+            })
+            .filter(|(_, m)| m.is_finite())
+            .collect();
+        road_mri.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let x_mri: Vec<f64> = road_mri.iter().map(|r| r.1).collect();
+        let mri_axis = || Abscissa {
+            label: "road MRI [m/km]".into(),
+            unit: "m/km".into(),
+            link: Some("mri".into()),
+        };
+        let value_of = |table: &Table, c_v: usize, c_r: usize, c_s: usize, c_c: usize, veh: Option<usize>, k: &Kind| {
+            road_mri
+                .iter()
+                .map(|(road, _)| {
+                    (0..table.rows.len())
+                        .find(|&i| {
+                            table.rows[i][c_r] == *road
+                                && veh.is_none_or(|v| &table.rows[i][v] == vehicle)
+                                && table.number(i, c_s) == k.speed_kmh
+                                && table.rows[i][c_c] == k.contact
+                        })
+                        .map_or(f64::NAN, |i| table.number(i, c_v))
+                })
+                .collect::<Vec<f64>>()
+        };
+        for seat in &seats {
+            let c = col(&format!("{seat}.aw_m_s2"));
+            let series = kinds
+                .iter()
+                .enumerate()
+                .map(|(ki, k)| Stepped {
+                    label: k.label(),
+                    values: value_of(runs, c, c_road, c_speed, c_contact, Some(c_vehicle), k),
+                    style: kind_style(&kinds, ki),
+                })
+                .collect();
+            charts.push(Chart {
+                title: format!("{seat}: a_w against the road's MRI"),
+                x: mri_axis(),
+                y_label: "a_w [m/s²]".into(),
+                unit: "m/s²".into(),
+                zero_line: None,
+                height_px: 240,
+                data: Data::Points {
+                    x: x_mri.clone(),
+                    series,
+                },
+            });
+        }
+        if let Some(deltas) = &b.deltas
+            && let (Some(dr), Some(dv), Some(ds), Some(dc)) = (
+                deltas.column("road"),
+                deltas.column("vehicle"),
+                deltas.column("speed_kmh"),
+                deltas.column("contact"),
+            )
+        {
+            let dkinds = distinct(
+                (0..deltas.rows.len())
+                    .filter(|&i| &deltas.rows[i][dv] == vehicle)
+                    .map(|i| Kind {
+                        speed_kmh: deltas.number(i, ds),
+                        contact: deltas.rows[i][dc].clone(),
+                    }),
+            );
+            let metric_columns: Vec<(usize, String)> = deltas
+                .columns
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| c.ends_with(".aw_m_s2_pct") || c.ends_with(".dynamic_force_std_n_pct"))
+                .map(|(i, c)| (i, c.trim_start_matches("delta_").trim_end_matches("_pct").to_string()))
+                .collect();
+            for (c, metric) in metric_columns.iter().take(1).chain(
+                metric_columns
+                    .iter()
+                    .filter(|(_, m)| m.ends_with(".dynamic_force_std_n"))
+                    .take(1),
+            ) {
+                let series = dkinds
+                    .iter()
+                    .enumerate()
+                    .map(|(ki, k)| Stepped {
+                        label: k.label(),
+                        values: value_of(deltas, *c, dr, ds, dc, Some(dv), k),
+                        style: kind_style(&dkinds, ki),
+                    })
+                    .collect();
+                charts.push(Chart {
+                    title: format!(
+                        "{} of the contact models against the reference, against the road's MRI",
+                        delta_label(metric)
+                    ),
+                    x: mri_axis(),
+                    y_label: "Δ [%]".into(),
+                    unit: "%".into(),
+                    zero_line: Some("0: the reference".into()),
+                    height_px: 240,
+                    data: Data::Points {
+                        x: x_mri.clone(),
+                        series,
+                    },
+                });
+            }
+        }
+        html += "<h3>Figures</h3>\n<figure class=\"plot interactive\"><figcaption>Distributions and the road's \
+                 roughness</figcaption>\n<p class=\"key\">Colour: speed; shade and line: contact model. Drag across \
+                 a chart to zoom (the charts against MRI follow each other), double-click to zoom out; hover to \
+                 read the values; click a legend entry to hide or show its series.</p>\n";
+        for chart in &charts {
+            html += &chart_html(chart_id, chart);
+            html += "\n";
+            chart_id += 1;
+        }
+        html += "</figure>\n";
+        // The worst roads.
+        if let (Some(seat), Some(fastest)) = (
+            seats.first(),
+            kinds
+                .iter()
+                .map(|k| k.speed_kmh)
+                .fold(None, |a: Option<f64>, s| Some(a.map_or(s, |a| a.max(s)))),
+        ) {
+            let c = col(&format!("{seat}.aw_m_s2"));
+            let reference = kinds.iter().find(|k| k.speed_kmh == fastest).map(|k| k.contact.clone());
+            let mut worst: Vec<usize> = rows
+                .iter()
+                .copied()
+                .filter(|&i| runs.number(i, c_speed) == fastest && Some(&runs.rows[i][c_contact]) == reference.as_ref())
+                .filter(|&i| runs.number(i, c).is_finite())
+                .collect();
+            worst.sort_by(|&a, &b| runs.number(b, c).total_cmp(&runs.number(a, c)));
+            worst.truncate(10);
+            let mut rows_w = Vec::new();
+            for &i in &worst {
+                let road = &runs.rows[i][c_road];
+                let file = b.job_files.iter().find(|(r, _)| r == road).map(|(_, f)| f.clone());
+                rows_w.push((
+                    vec![
+                        road.clone(),
+                        super::rows::num(runs.number(i, c_mri), 3),
+                        runs.column("iri_left_m_per_km")
+                            .map_or("-".into(), |ci| super::rows::num(runs.number(i, ci), 3)),
+                        super::rows::num(runs.number(i, c), 3),
+                        crate::comfort::assess::comfort_labels(runs.number(i, c)).1.to_string(),
+                    ],
+                    file,
+                ));
+            }
+            let _ = write!(
+                html,
+                "<h3>The worst roads</h3>\n<p>The largest a_w of the {} at {} km/h with the {} model; each road's job \
+                 file holds its runs (a ride report of one road: <code>ridelab ride</code> on its profile with \
+                 <code>--report</code>).</p>\n<table><thead><tr><th>road</th><th>MRI [m/km]</th><th>IRI left [m/km]</th>\
+                 <th>a_w [m/s²]</th><th>comfort (Annex C)</th><th>job file</th></tr></thead><tbody>",
+                escape(seat),
+                fastest,
+                escape(reference.as_deref().unwrap_or("-"))
+            );
+            for (cells, file) in rows_w {
+                html += "<tr>";
+                for c in cells {
+                    let _ = write!(html, "<td>{}</td>", escape(&c));
+                }
+                let _ = write!(
+                    html,
+                    "<td>{}</td></tr>",
+                    file.map_or("-".to_string(), |f| format!("<a href=\"{0}\">{0}</a>", escape(&f)))
+                );
+            }
+            html += "</tbody></table>\n";
+        }
+        tables.push((
+            format!("{vehicle}: summary"),
+            head.map(str::to_string).to_vec(),
+            summary,
+        ));
+    }
+    html += "\n<h2>Tables</h2>\n";
+    for (title, head, rows) in &tables {
+        let head: Vec<&str> = head.iter().map(String::as_str).collect();
+        html += &super::html::section(title, &head, rows);
+    }
+    let runs_head: Vec<&str> = runs.columns.iter().map(String::as_str).collect();
+    html += &super::html::section("runs", &runs_head, &runs.rows);
+    html += &super::interactive::runtime();
+    html += super::html::page_checks();
+    html += "</body></html>\n";
+    Ok(html)
+}
+
+/// A Δ metric's label: `driver_seat.aw_m_s2` → `Δ a_w, driver_seat`, `front.dynamic_force_std_n`
+/// → `Δ σ_F, front tyre`.
+fn delta_label(metric: &str) -> String {
+    if let Some(seat) = metric.strip_suffix(".aw_m_s2") {
+        format!("Δ a_w, {seat}")
+    } else if let Some(wheel) = metric.strip_suffix(".dynamic_force_std_n") {
+        format!("Δ σ_F, {wheel} tyre")
+    } else {
+        format!("Δ {metric}")
+    }
+}
+
+fn plain_table(head: &[&str], rows: &[Vec<String>]) -> String {
+    let mut t = String::from("<table class=\"verdict\"><thead><tr>");
+    for h in head {
+        let _ = write!(t, "<th>{}</th>", escape(h));
+    }
+    t += "</tr></thead><tbody>";
+    for row in rows {
+        t += "<tr>";
+        for c in row {
+            let _ = write!(t, "<td>{}</td>", escape(c));
+        }
+        t += "</tr>";
+    }
+    t + "</tbody></table>\n"
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantiles_are_numpys_default() {
+        // numpy.quantile([1, 2, 3, 4], [0.5, 0.95]) = [2.5, 3.85].
+        let v = [1.0, 2.0, 3.0, 4.0];
+        assert_eq!(quantile(&v, 0.5), 2.5);
+        assert!((quantile(&v, 0.95) - 3.85).abs() < 1e-12);
+        assert_eq!(quantile(&v, 1.0), 4.0);
+        assert!(quantile(&[], 0.5).is_nan());
+    }
+}
