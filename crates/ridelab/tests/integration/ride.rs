@@ -607,8 +607,9 @@ fn with_stops_and_an_asymmetric_damper_the_outputs_carry_the_element_laws() {
         "0: lift-off",
         "stop forces along the road",
         "suspension compression stop",
-        "<h2>Stops</h2>",
-        "<h2>Dampers</h2>",
+        "<summary>Stops — 2 rows</summary>",
+        "<summary>Dampers — 1 row</summary>",
+        "suspension compression stop engaged",
     ] {
         assert!(html.contains(shown), "the report lacks {shown:?}");
     }
