@@ -22,11 +22,31 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         .into());
     }
     let results = ridelab::report::batch::read_batch(&a.results)?;
-    let html = ridelab::report::batch::batch_report(&results)?;
     let out = a
         .out
         .clone()
         .unwrap_or_else(|| a.results.join("report.html").display().to_string());
+    // The links to the job files: relative when the page lands in the results folder, else by
+    // the folder's absolute path.
+    let folder = std::fs::canonicalize(&a.results)?;
+    let beside = out != ridelab::report::output::STDOUT
+        && std::path::Path::new(&out)
+            .parent()
+            .map(|p| {
+                if p.as_os_str().is_empty() {
+                    std::path::Path::new(".")
+                } else {
+                    p
+                }
+            })
+            .and_then(|p| std::fs::canonicalize(p).ok())
+            .is_some_and(|p| p == folder);
+    let links_to = if beside {
+        String::new()
+    } else {
+        format!("{}/", folder.display())
+    };
+    let html = ridelab::report::batch::batch_report(&results, &links_to)?;
     ridelab::report::write_output(crate::output_path(&out), html.as_bytes())?;
     if out != ridelab::report::output::STDOUT {
         errln!("wrote {out} ({} runs)", results.runs.rows.len());

@@ -52,6 +52,23 @@ seed = 3
     // Self-contained, tables collapsed with their CSV buttons.
     assert!(!html.contains("src=\"http") && !html.contains("href=\"http"));
     assert!(html.contains("<details class=\"table\"><summary>runs — 24 rows</summary>"));
+    // Written elsewhere, the page links to the job files by the folder's absolute path.
+    let elsewhere = dir.join("elsewhere.html");
+    ridelab(&["report", out.to_str().unwrap()])
+        .opt("--out", elsewhere.to_str().unwrap())
+        .ok();
+    let html = std::fs::read_to_string(&elsewhere).unwrap();
+    let folder = std::fs::canonicalize(&out).unwrap();
+    let links: Vec<&str> = html
+        .split("<a href=\"")
+        .skip(1)
+        .map(|l| &l[..l.find('"').unwrap()])
+        .collect();
+    assert_eq!(links.len(), 6);
+    for link in links {
+        assert!(link.starts_with(&format!("{}/runs/", folder.display())), "{link}");
+        assert!(std::path::Path::new(link).is_file(), "{link}");
+    }
     // Standard output, and the refusals.
     let to_stdout = ridelab(&["report", out.to_str().unwrap()]).opt("--out", "-").ok();
     assert!(to_stdout.stdout.starts_with("<!DOCTYPE html>"));

@@ -72,8 +72,8 @@ pub struct BatchResults {
     pub runs: Table,
     /// `deltas.csv`: the contact models' Δ against the reference, when written.
     pub deltas: Option<Table>,
-    /// `(road, job file relative to the folder)` from the job files under `runs/`.
-    pub job_files: Vec<(String, String)>,
+    /// `(road, vehicle, job file relative to the folder)` from the job files under `runs/`.
+    pub job_files: Vec<(String, String, String)>,
 }
 
 /// The columns a batch's `runs.csv` must have.
@@ -107,7 +107,8 @@ pub fn read_batch(folder: &Path) -> Result<BatchResults, Error> {
     } else {
         None
     };
-    // A job file's key starts with its road's name and the profile's hash: `road [hash] | …`.
+    // A job file's key starts with its road's and its vehicle's names, each with a hash:
+    // `road [hash] | vehicle [hash] | …`.
     let mut job_files = Vec::new();
     if let Ok(entries) = std::fs::read_dir(folder.join("runs")) {
         let mut names: Vec<String> = entries
@@ -123,10 +124,11 @@ pub fn read_batch(folder: &Path) -> Result<BatchResults, Error> {
             let Ok(doc) = serde_json::from_str::<serde_json::Value>(&text) else {
                 continue;
             };
-            if let Some(key) = doc["key"].as_str()
-                && let Some(cut) = key.find(" [")
-            {
-                job_files.push((key[..cut].to_string(), format!("runs/{name}")));
+            let Some(key) = doc["key"].as_str() else { continue };
+            let mut parts = key.split(" | ");
+            let name_of = |part: Option<&str>| part.and_then(|p| p.rfind(" [").map(|cut| p[..cut].to_string()));
+            if let (Some(road), Some(vehicle)) = (name_of(parts.next()), name_of(parts.next())) {
+                job_files.push((road, vehicle, format!("runs/{name}")));
             }
         }
     }
@@ -153,11 +155,18 @@ fn quantile(sorted: &[f64], p: f64) -> f64 {
     }
 }
 
-/// A run kind: speed and contact model.
-#[derive(Debug, Clone, PartialEq)]
+/// A run kind: speed and contact model (speeds compared by their bits, so a speed that does
+/// not read as a number is one kind, not one per row).
+#[derive(Debug, Clone)]
 struct Kind {
     speed_kmh: f64,
     contact: String,
+}
+
+impl PartialEq for Kind {
+    fn eq(&self, other: &Self) -> bool {
+        self.speed_kmh.to_bits() == other.speed_kmh.to_bits() && self.contact == other.contact
+    }
 }
 
 impl Kind {
@@ -190,8 +199,9 @@ fn kind_style(kinds: &[Kind], k: usize) -> LineStyle {
     LineStyle::grid(si, ci).unwrap_or_else(|| LineStyle::auto(k))
 }
 
-/// Renders the batch report.
-pub fn batch_report(b: &BatchResults) -> Result<String, Error> {
+/// Renders the batch report. `links_to` leads the links to the job files (`runs/…`): empty for a
+/// page written in the results folder, else the folder's path as the page will reach it.
+pub fn batch_report(b: &BatchResults, links_to: &str) -> Result<String, Error> {
     let runs = &b.runs;
     let col = |name: &str| runs.column(name).expect("checked by read_batch");
     let (c_road, c_vehicle, c_speed, c_contact, c_mri) = (
@@ -242,7 +252,9 @@ pub fn batch_report(b: &BatchResults) -> Result<String, Error> {
         let of_kind = |k: &Kind| -> Vec<usize> {
             rows.iter()
                 .copied()
-                .filter(|&i| runs.number(i, c_speed) == k.speed_kmh && runs.rows[i][c_contact] == k.contact)
+                .filter(|&i| {
+                    runs.number(i, c_speed).to_bits() == k.speed_kmh.to_bits() && runs.rows[i][c_contact] == k.contact
+                })
                 .collect()
         };
         let _ = write!(
@@ -314,7 +326,7 @@ pub fn batch_report(b: &BatchResults) -> Result<String, Error> {
                     let of: Vec<usize> = (0..deltas.rows.len())
                         .filter(|&i| {
                             &deltas.rows[i][dv] == vehicle
-                                && deltas.number(i, ds) == k.speed_kmh
+                                && deltas.number(i, ds).to_bits() == k.speed_kmh.to_bits()
                                 && deltas.rows[i][dc] == k.contact
                         })
                         .collect();
@@ -325,7 +337,8 @@ pub fn batch_report(b: &BatchResults) -> Result<String, Error> {
                             .map(|&i| deltas.number(i, *c))
                             .filter(|x| x.is_finite())
                             .collect();
-                        row.push(super::rows::num(v.iter().sum::<f64>() / v.len().max(1) as f64, 3));
+                        // `num` prints "-" for the NaN of no values.
+                        row.push(super::rows::num(v.iter().sum::<f64>() / v.len() as f64, 3));
                     }
                     rows_d.push(row);
                 }
@@ -419,7 +432,7 @@ pub fn batch_report(b: &BatchResults) -> Result<String, Error> {
                         .find(|&i| {
                             table.rows[i][c_r] == *road
                                 && veh.is_none_or(|v| &table.rows[i][v] == vehicle)
-                                && table.number(i, c_s) == k.speed_kmh
+                                && table.number(i, c_s).to_bits() == k.speed_kmh.to_bits()
                                 && table.rows[i][c_c] == k.contact
                         })
                         .map_or(f64::NAN, |i| table.number(i, c_v))
@@ -473,12 +486,12 @@ pub fn batch_report(b: &BatchResults) -> Result<String, Error> {
                 .filter(|(_, c)| c.ends_with(".aw_m_s2_pct") || c.ends_with(".dynamic_force_std_n_pct"))
                 .map(|(i, c)| (i, c.trim_start_matches("delta_").trim_end_matches("_pct").to_string()))
                 .collect();
-            for (c, metric) in metric_columns.iter().take(1).chain(
-                metric_columns
-                    .iter()
-                    .filter(|(_, m)| m.ends_with(".dynamic_force_std_n"))
-                    .take(1),
-            ) {
+            let shown = metric_columns
+                .iter()
+                .find(|(_, m)| m.ends_with(".aw_m_s2"))
+                .into_iter()
+                .chain(metric_columns.iter().find(|(_, m)| m.ends_with(".dynamic_force_std_n")));
+            for (c, metric) in shown.filter(|_| !dkinds.is_empty()) {
                 let series = dkinds
                     .iter()
                     .enumerate()
@@ -515,9 +528,13 @@ pub fn batch_report(b: &BatchResults) -> Result<String, Error> {
             chart_id += 1;
         }
         html += "</figure>\n";
-        // The worst roads.
+        // The worst roads, by the vehicle's first seat with values.
+        let own_seat = seats.iter().find(|seat| {
+            let c = col(&format!("{seat}.aw_m_s2"));
+            rows.iter().any(|&i| runs.number(i, c).is_finite())
+        });
         if let (Some(seat), Some(fastest)) = (
-            seats.first(),
+            own_seat,
             kinds
                 .iter()
                 .map(|k| k.speed_kmh)
@@ -528,7 +545,10 @@ pub fn batch_report(b: &BatchResults) -> Result<String, Error> {
             let mut worst: Vec<usize> = rows
                 .iter()
                 .copied()
-                .filter(|&i| runs.number(i, c_speed) == fastest && Some(&runs.rows[i][c_contact]) == reference.as_ref())
+                .filter(|&i| {
+                    runs.number(i, c_speed).to_bits() == fastest.to_bits()
+                        && Some(&runs.rows[i][c_contact]) == reference.as_ref()
+                })
                 .filter(|&i| runs.number(i, c).is_finite())
                 .collect();
             worst.sort_by(|&a, &b| runs.number(b, c).total_cmp(&runs.number(a, c)));
@@ -536,7 +556,11 @@ pub fn batch_report(b: &BatchResults) -> Result<String, Error> {
             let mut rows_w = Vec::new();
             for &i in &worst {
                 let road = &runs.rows[i][c_road];
-                let file = b.job_files.iter().find(|(r, _)| r == road).map(|(_, f)| f.clone());
+                let file = b
+                    .job_files
+                    .iter()
+                    .find(|(r, v, _)| r == road && v == vehicle)
+                    .map(|(_, _, f)| format!("{links_to}{f}"));
                 rows_w.push((
                     vec![
                         road.clone(),

@@ -46,6 +46,9 @@ fn run_label(r: &Ride) -> String {
     format!("{} km/h, {}", r.speed_kmh, r.contact.name())
 }
 
+/// ISO 2631-1 Annex B's health guidance curves (Figure B.1) start at this exposure, s (10 min).
+const ANNEX_B_SHORTEST_S: f64 = 600.0;
+
 /// The report pages' stylesheet.
 pub(crate) const STYLE: &str = "<style>\
 body{font-family:sans-serif;margin:2em auto;max-width:1040px;color:#222}\
@@ -62,7 +65,7 @@ table.verdict td{text-align:center}table.verdict td:first-child{text-align:left}
 /// `data-plots-rendered`.
 pub(crate) fn page_checks() -> &'static str {
     "\n<script>\nwindow.addEventListener('error',function(){var b=document.body;b.dataset.errors=String(Number(b.dataset.errors)+1);});\n\
-window.addEventListener('load',function(){var n=0;document.querySelectorAll('figure.plot svg').forEach(function(s){var r=s.getBoundingClientRect();if(r.width>0&&r.height>0&&s.querySelector('polyline,path,line')){n++;}});document.body.dataset.plotsRendered=String(n);document.body.dataset.plotsExpected=String(document.querySelectorAll('figure.plot').length);});\n</script>\n"
+window.addEventListener('load',function(){var n=0;document.querySelectorAll('figure.plot svg').forEach(function(s){var r=s.getBoundingClientRect();if(r.width>0&&r.height>0&&s.querySelector('polyline,path,line')){n++;}});document.body.dataset.plotsRendered=String(n);document.body.dataset.plotsExpected=String(document.querySelectorAll('figure.plot:not(.interactive)').length);});\n</script>\n"
 }
 
 /// One style per run, systematic over speed × contact model: a colour family per speed and a
@@ -226,6 +229,9 @@ fn seat_figures(d: &ReportData, figures: &mut Figures) -> Result<(), Error> {
                 y: psd.psd_m2_s4_per_hz.clone(),
             });
             st.push(*style);
+        }
+        if h.is_empty() {
+            continue;
         }
         history.push(Chart {
             x: Abscissa::along_road(),
@@ -581,38 +587,53 @@ fn verdict(d: &ReportData) -> String {
                 );
             }
         }
-        // Health guidance, Annex B, for the ride's own duration.
+        // Health guidance, Annex B, for the ride's own duration — which the Annex's curves
+        // (Figure B.1) cover from 10 min on only.
         let mut zones = Vec::new();
+        let (mut assessed, mut short) = (0, 0);
         for run in runs {
             for x in &run.seats {
-                if let Some(h) = &x.comfort.health_zone {
-                    let worst = [Some(h.b1), Some(h.b2), h.vdv]
-                        .into_iter()
-                        .flatten()
-                        .max_by_key(|z| match z {
-                            crate::comfort::assess::Zone::Below => 0,
-                            crate::comfort::assess::Zone::Within => 1,
-                            crate::comfort::assess::Zone::Above => 2,
-                        });
-                    if let Some(z) = worst.filter(|z| *z != crate::comfort::assess::Zone::Below) {
-                        zones.push(format!(
-                            "{}, {}: {} the caution zone",
-                            x.name,
-                            run_label(run),
-                            z.as_str()
-                        ));
-                    }
+                let Some(h) = &x.comfort.health_zone else { continue };
+                if h.exposure_s < ANNEX_B_SHORTEST_S {
+                    short += 1;
+                    continue;
+                }
+                assessed += 1;
+                let worst = [Some(h.b1), Some(h.b2), h.vdv]
+                    .into_iter()
+                    .flatten()
+                    .max_by_key(|z| match z {
+                        crate::comfort::assess::Zone::Below => 0,
+                        crate::comfort::assess::Zone::Within => 1,
+                        crate::comfort::assess::Zone::Above => 2,
+                    });
+                if let Some(z) = worst.filter(|z| *z != crate::comfort::assess::Zone::Below) {
+                    zones.push(format!(
+                        "{}, {}: {} the caution zone",
+                        x.name,
+                        run_label(run),
+                        z.as_str()
+                    ));
                 }
             }
         }
+        let health = if assessed == 0 && short > 0 {
+            "not assessed: the guidance covers daily exposures of 10 min and more, and the rides are shorter \
+             (the seat tables give the zones at the ride's own duration)"
+                .to_string()
+        } else if assessed == 0 {
+            "not available".to_string()
+        } else if zones.is_empty() {
+            format!(
+                "below the caution zone for every seat in every run of 10 min or more{}",
+                if short > 0 { " (shorter rides not assessed)" } else { "" }
+            )
+        } else {
+            escape(&zones.join("; "))
+        };
         let _ = writeln!(
             out,
-            "<li>Health (ISO 2631-1 Annex B, a daily exposure as long as the ride): {}.</li>",
-            if zones.is_empty() {
-                "below the caution zone for every seat in every run".to_string()
-            } else {
-                escape(&zones.join("; "))
-            }
+            "<li>Health (ISO 2631-1 Annex B, a daily exposure as long as the ride): {health}.</li>"
         );
     } else {
         out += "<ul>\n";

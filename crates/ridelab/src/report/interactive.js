@@ -8,7 +8,7 @@
 (function () {
   "use strict";
   var charts = [];
-  var syncing = false;
+  var linked = {};
 
   function decode(b64) {
     var bin = atob(b64);
@@ -73,12 +73,15 @@
       series: series,
       hooks: {
         setScale: [function (u, key) {
-          if (key !== "x" || syncing || !spec.link) return;
-          syncing = true;
+          if (key !== "x" || !spec.link) return;
+          // uPlot commits a scale later (a microtask), so the charts set here call this hook
+          // after it returns: the range last given to a link group is not given again.
+          var range = u.scales.x.min + "," + u.scales.x.max;
+          if (linked[spec.link] === range) return;
+          linked[spec.link] = range;
           charts.forEach(function (c) {
             if (c !== u && c.ridelabSpec.link === spec.link) c.setScale("x", { min: u.scales.x.min, max: u.scales.x.max });
           });
-          syncing = false;
         }]
       }
     };
@@ -159,7 +162,7 @@
       var cells = [];
       tr.querySelectorAll("th,td").forEach(function (c) {
         var t = c.textContent;
-        cells.push(/[",\n]/.test(t) ? '"' + t.replace(/"/g, '""') + '"' : t);
+        cells.push(/[",\r\n]/.test(t) ? '"' + t.replace(/"/g, '""') + '"' : t);
       });
       lines.push(cells.join(","));
     });

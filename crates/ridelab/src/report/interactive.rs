@@ -137,7 +137,9 @@ impl Chart {
 fn encode(values: impl Iterator<Item = Option<f64>>) -> String {
     let mut bytes = Vec::new();
     for v in values {
-        bytes.extend_from_slice(&(v.map_or(f32::NAN, |x| x as f32)).to_le_bytes());
+        // A value beyond `f32`'s range would arrive as an infinity: a gap, as a missing one.
+        let x = v.map_or(f32::NAN, |x| x as f32);
+        bytes.extend_from_slice(&(if x.is_finite() { x } else { f32::NAN }).to_le_bytes());
     }
     base64::engine::general_purpose::STANDARD.encode(bytes)
 }
@@ -163,6 +165,9 @@ fn grid(series: &[AlongRoad]) -> (f64, f64, usize) {
 /// order they occur.
 fn envelope(s: &AlongRoad, x0: f64, w: f64, buckets: usize) -> Vec<Option<f64>> {
     let mut out = vec![None; 2 * buckets];
+    if buckets == 0 {
+        return out;
+    }
     // (index, value) of the bucket's smallest and of its largest finite value.
     type Extremes = ((usize, f64), (usize, f64));
     let mut ext: Vec<Option<Extremes>> = vec![None; buckets];
@@ -266,9 +271,9 @@ fn spec(chart: &Chart) -> serde_json::Value {
 
 /// The chart's HTML: a host element and its specification, `id` unique in the page.
 pub(crate) fn chart_html(id: usize, chart: &Chart) -> String {
-    // `</` cannot occur in the JSON of a `<script>` element's text: labels are escaped by
-    // serde_json except for `/`, written here as `\/`.
-    let json = spec(chart).to_string().replace("</", "<\\/");
+    // No `<` in the JSON of a `<script>` element's text (`</script>` would end it, `<!--` change
+    // how the parser reads it): `<` occurs only inside the JSON's strings, written `\u003c`.
+    let json = spec(chart).to_string().replace('<', "\\u003c");
     let mut s = String::new();
     let _ = write!(
         s,
@@ -373,7 +378,11 @@ mod tests {
             },
         };
         let html = chart_html(7, &chart);
-        assert!(!html.contains("t</script>"), "{html}");
+        // No `<` inside the JSON text (a `</script>` or `<!--` in a label would end or change it).
+        let json = &html[html.find("application/json").unwrap()..html.rfind("</script>").unwrap()];
+        let json = &json[json.find('>').unwrap() + 1..];
+        assert!(!json.contains('<') && json.contains("t\\u003c/script>"), "{json}");
+        assert_eq!(serde_json::from_str::<serde_json::Value>(json).unwrap()["title"], "t</script>");
         let v = spec(&chart);
         let b64 = v["series"][0]["data"].as_str().unwrap();
         let bytes = base64::engine::general_purpose::STANDARD.decode(b64).unwrap();
