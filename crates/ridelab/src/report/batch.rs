@@ -303,25 +303,12 @@ pub fn batch_report(b: &BatchResults, links_to: &str) -> Result<String, Error> {
         if let Some(deltas) = &b.deltas {
             let dv = deltas.column("vehicle");
             let (ds, dc) = (deltas.column("speed_kmh"), deltas.column("contact"));
-            let metrics: Vec<(usize, String)> = deltas
-                .columns
-                .iter()
-                .enumerate()
-                .filter(|(_, c)| c.ends_with(".aw_m_s2_pct") || c.ends_with(".dynamic_force_std_n_pct"))
-                .map(|(i, c)| (i, c.trim_start_matches("delta_").trim_end_matches("_pct").to_string()))
-                .collect();
+            let metrics = delta_metrics(deltas);
             if let (Some(dv), Some(ds), Some(dc)) = (dv, ds, dc)
                 && !metrics.is_empty()
             {
                 let mut rows_d = Vec::new();
-                let dkinds = distinct(
-                    (0..deltas.rows.len())
-                        .filter(|&i| &deltas.rows[i][dv] == vehicle)
-                        .map(|i| Kind {
-                            speed_kmh: deltas.number(i, ds),
-                            contact: deltas.rows[i][dc].clone(),
-                        }),
-                );
+                let dkinds = delta_kinds(deltas, (dv, ds, dc), vehicle);
                 for k in &dkinds {
                     let of: Vec<usize> = (0..deltas.rows.len())
                         .filter(|&i| {
@@ -471,21 +458,8 @@ pub fn batch_report(b: &BatchResults, links_to: &str) -> Result<String, Error> {
                 deltas.column("contact"),
             )
         {
-            let dkinds = distinct(
-                (0..deltas.rows.len())
-                    .filter(|&i| &deltas.rows[i][dv] == vehicle)
-                    .map(|i| Kind {
-                        speed_kmh: deltas.number(i, ds),
-                        contact: deltas.rows[i][dc].clone(),
-                    }),
-            );
-            let metric_columns: Vec<(usize, String)> = deltas
-                .columns
-                .iter()
-                .enumerate()
-                .filter(|(_, c)| c.ends_with(".aw_m_s2_pct") || c.ends_with(".dynamic_force_std_n_pct"))
-                .map(|(i, c)| (i, c.trim_start_matches("delta_").trim_end_matches("_pct").to_string()))
-                .collect();
+            let dkinds = delta_kinds(deltas, (dv, ds, dc), vehicle);
+            let metric_columns = delta_metrics(deltas);
             let shown = metric_columns
                 .iter()
                 .find(|(_, m)| m.ends_with(".aw_m_s2"))
@@ -628,19 +602,30 @@ fn delta_label(metric: &str) -> String {
 }
 
 fn plain_table(head: &[&str], rows: &[Vec<String>]) -> String {
-    let mut t = String::from("<table class=\"verdict\"><thead><tr>");
-    for h in head {
-        let _ = write!(t, "<th>{}</th>", escape(h));
-    }
-    t += "</tr></thead><tbody>";
-    for row in rows {
-        t += "<tr>";
-        for c in row {
-            let _ = write!(t, "<td>{}</td>", escape(c));
-        }
-        t += "</tr>";
-    }
-    t + "</tbody></table>\n"
+    super::html::table_with_class(head, rows, Some("verdict")) + "\n"
+}
+
+/// The run kinds of `vehicle`'s rows in the Δ table (columns vehicle, speed, contact).
+fn delta_kinds(deltas: &Table, (dv, ds, dc): (usize, usize, usize), vehicle: &str) -> Vec<Kind> {
+    distinct(
+        (0..deltas.rows.len())
+            .filter(|&i| deltas.rows[i][dv] == vehicle)
+            .map(|i| Kind {
+                speed_kmh: deltas.number(i, ds),
+                contact: deltas.rows[i][dc].clone(),
+            }),
+    )
+}
+
+/// The Δ columns the report shows (of a_w and of the tyres' σ_F), with their metric names.
+fn delta_metrics(deltas: &Table) -> Vec<(usize, String)> {
+    deltas
+        .columns
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.ends_with(".aw_m_s2_pct") || c.ends_with(".dynamic_force_std_n_pct"))
+        .map(|(i, c)| (i, c.trim_start_matches("delta_").trim_end_matches("_pct").to_string()))
+        .collect()
 }
 
 #[cfg(test)]

@@ -524,7 +524,7 @@ fn comfort_against_speed(d: &ReportData, figures: &mut Figures) -> Result<(), Er
 /// A result table, collapsed in a `<details>` element whose summary gives its row count, with a
 /// button that saves it as CSV from the page (`interactive.js`).
 pub(crate) fn section(title: &str, head: &[&str], rows: &[Vec<String>]) -> String {
-    let t = table(head, rows);
+    let t = table_with_class(head, rows, None);
     let file: String = title
         .to_lowercase()
         .chars()
@@ -732,8 +732,12 @@ fn verdict(d: &ReportData) -> String {
     out
 }
 
-fn table(head: &[&str], rows: &[Vec<String>]) -> String {
-    let mut t = String::from("<table><thead><tr>");
+/// An HTML table of text cells, escaped; with `class` its class attribute.
+pub(crate) fn table_with_class(head: &[&str], rows: &[Vec<String>], class: Option<&str>) -> String {
+    let mut t = match class {
+        Some(c) => format!("<table class=\"{}\"><thead><tr>", escape(c)),
+        None => String::from("<table><thead><tr>"),
+    };
     for h in head {
         let _ = write!(t, "<th>{}</th>", escape(h));
     }

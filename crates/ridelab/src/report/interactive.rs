@@ -382,7 +382,10 @@ mod tests {
         let json = &html[html.find("application/json").unwrap()..html.rfind("</script>").unwrap()];
         let json = &json[json.find('>').unwrap() + 1..];
         assert!(!json.contains('<') && json.contains("t\\u003c/script>"), "{json}");
-        assert_eq!(serde_json::from_str::<serde_json::Value>(json).unwrap()["title"], "t</script>");
+        assert_eq!(
+            serde_json::from_str::<serde_json::Value>(json).unwrap()["title"],
+            "t</script>"
+        );
         let v = spec(&chart);
         let b64 = v["series"][0]["data"].as_str().unwrap();
         let bytes = base64::engine::general_purpose::STANDARD.decode(b64).unwrap();
