@@ -146,8 +146,9 @@
   window.addEventListener("load", function () {
     try {
       document.querySelectorAll("div.chart[data-chart]").forEach(build);
-      // uPlot draws on the next animation frame.
-      requestAnimationFrame(function () { setTimeout(check, 0); });
+      // uPlot draws its first frame in a microtask: a timer runs after it. (Not an animation
+      // frame: a headless browser on a busy machine may dump the page before one comes.)
+      setTimeout(check, 0);
     } catch (e) {
       document.body.dataset.chartError = String(e);
       throw e;
