@@ -203,14 +203,19 @@ fn kind_style(kinds: &[Kind], k: usize) -> LineStyle {
 /// page written in the results folder, else the folder's path as the page will reach it.
 pub fn batch_report(b: &BatchResults, links_to: &str) -> Result<String, Error> {
     let runs = &b.runs;
-    let col = |name: &str| runs.column(name).expect("checked by read_batch");
+    let need = |name: &str| {
+        runs.column(name)
+            .ok_or_else(|| Error::InvalidRequest(format!("{}: not a batch's runs table: no column {name}", b.folder)))
+    };
     let (c_road, c_vehicle, c_speed, c_contact, c_mri) = (
-        col("road"),
-        col("vehicle"),
-        col("speed_kmh"),
-        col("contact"),
-        col("mri_m_per_km"),
+        need("road")?,
+        need("vehicle")?,
+        need("speed_kmh")?,
+        need("contact")?,
+        need("mri_m_per_km")?,
     );
+    // Seat columns are found among the columns below, so they are there.
+    let col = |name: &str| runs.column(name).expect("a column found among the table's columns");
     let seats: Vec<String> = runs
         .columns
         .iter()
