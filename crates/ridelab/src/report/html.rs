@@ -68,10 +68,8 @@ pub(crate) fn page_checks() -> &'static str {
 window.addEventListener('load',function(){var n=0;document.querySelectorAll('figure.plot svg').forEach(function(s){var r=s.getBoundingClientRect();if(r.width>0&&r.height>0&&s.querySelector('polyline,path,line')){n++;}});document.body.dataset.plotsRendered=String(n);document.body.dataset.plotsExpected=String(document.querySelectorAll('figure.plot:not(.interactive)').length);});\n</script>\n"
 }
 
-/// One style per run, systematic over speed × contact model: a colour family per speed and a
-/// shade and dash pattern per contact model ([`LineStyle::grid`]); automatic styles when there
-/// are more speeds or contact models than that encodes.
-fn run_styles(runs: &[Ride]) -> Vec<LineStyle> {
+/// The runs' distinct speeds and contact models, in order of appearance.
+fn speeds_and_contacts(runs: &[Ride]) -> (Vec<f64>, Vec<&'static str>) {
     let mut speeds: Vec<f64> = Vec::new();
     let mut contacts: Vec<&str> = Vec::new();
     for run in runs {
@@ -82,6 +80,14 @@ fn run_styles(runs: &[Ride]) -> Vec<LineStyle> {
             contacts.push(run.contact.name());
         }
     }
+    (speeds, contacts)
+}
+
+/// One style per run, systematic over speed × contact model: a colour family per speed and a
+/// shade and dash pattern per contact model ([`LineStyle::grid`]); automatic styles when there
+/// are more speeds or contact models than that encodes.
+fn run_styles(runs: &[Ride]) -> Vec<LineStyle> {
+    let (speeds, contacts) = speeds_and_contacts(runs);
     let grid: Option<Vec<LineStyle>> = runs
         .iter()
         .map(|run| {
@@ -400,16 +406,7 @@ fn segment_charts(d: &ReportData) -> Vec<Chart> {
 /// contact model of [`LineStyle::grid`]; `None` for automatic styles.
 fn style_key(runs: &[Ride]) -> Option<String> {
     const FAMILY: [&str; 5] = ["blue", "orange", "green", "purple", "red"];
-    let mut speeds: Vec<f64> = Vec::new();
-    let mut contacts: Vec<&str> = Vec::new();
-    for run in runs {
-        if !speeds.contains(&run.speed_kmh) {
-            speeds.push(run.speed_kmh);
-        }
-        if !contacts.contains(&run.contact.name()) {
-            contacts.push(run.contact.name());
-        }
-    }
+    let (speeds, contacts) = speeds_and_contacts(runs);
     if speeds.len() > FAMILY.len() || contacts.len() > Dash::ALL.len() {
         return None;
     }
