@@ -2010,25 +2010,29 @@ mod tests {
         }
         // Each against the linear recursion of its own kind (a linear ride runs the modal one).
         for (name, traj, method) in [("dense", &traj, Method::Dense), ("modal", &modal, Method::Modal)] {
-            let rec = Recursion::new(&ss, dt, method).unwrap();
-            let mut out = Recorder::default();
-            rec.run(
-                &mut WheelSeries {
-                    elevations_m: std::slice::from_ref(&road),
-                },
-                &mut out,
-            );
-            let scale = out.values.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
-            let worst = (0..n)
-                .flat_map(|k| (0..4).map(move |i| (k, i)))
-                .map(|(k, i)| (traj.states[k][i] - out.values[i][k]).abs())
-                .fold(0.0f64, f64::max);
-            eprintln!(
-                "linear, {name} solver: largest difference from simulate::Recursion {:.1e} relative",
-                worst / scale
-            );
-            assert!(worst <= 1e-12 * scale, "{name}");
+            let worst = from_recursion(&ss, dt, method, &road, traj);
+            eprintln!("linear, {name} solver: largest difference from simulate::Recursion {worst:.1e} relative");
+            assert!(worst <= 1e-12, "{name}");
         }
+    }
+
+    /// The largest difference of `traj`'s states from the linear recursion's (`ss` with every
+    /// state as an output) over the one-input `road`, relative to the largest state.
+    fn from_recursion(ss: &StateSpace, dt: f64, method: Method, road: &[f64], traj: &Trajectory) -> f64 {
+        let rec = Recursion::new(ss, dt, method).unwrap();
+        let mut out = Recorder::default();
+        rec.run(
+            &mut WheelSeries {
+                elevations_m: std::slice::from_ref(&road.to_vec()),
+            },
+            &mut out,
+        );
+        let scale = out.values.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
+        let worst = (0..road.len())
+            .flat_map(|k| (0..out.values.len()).map(move |i| (k, i)))
+            .map(|(k, i)| (traj.states[k][i] - out.values[i][k]).abs())
+            .fold(0.0f64, f64::max);
+        worst / scale
     }
 
     /// The shared test quarter car with `edit` applied (pattern, replacement), resolved.
@@ -2098,24 +2102,9 @@ mod tests {
         ss.c = DMatrix::identity(4, 4);
         ss.d0 = DMatrix::zeros(4, 1);
         ss.d1 = DMatrix::zeros(4, 1);
-        let rec = Recursion::new(&ss, dt, Method::Dense).unwrap();
-        let mut out = Recorder::default();
-        rec.run(
-            &mut WheelSeries {
-                elevations_m: std::slice::from_ref(&road),
-            },
-            &mut out,
-        );
-        let scale = out.values.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
-        let worst = (0..n)
-            .flat_map(|k| (0..4).map(move |i| (k, i)))
-            .map(|(k, i)| (traj.states[k][i] - out.values[i][k]).abs())
-            .fold(0.0f64, f64::max);
-        eprintln!(
-            "vehicle: largest difference from simulate::Recursion {:.1e} relative",
-            worst / scale
-        );
-        assert!(worst <= 1e-12 * scale);
+        let worst = from_recursion(&ss, dt, Method::Dense, &road, &traj);
+        eprintln!("vehicle: largest difference from simulate::Recursion {worst:.1e} relative");
+        assert!(worst <= 1e-12);
     }
 
     #[test]

@@ -114,7 +114,7 @@ const JACOBIAN_CACHE: usize = 256;
 const MAX_MODES_ON_STACK: usize = 32;
 
 /// The step-length-dependent coefficients of one (sub-)step, for the elements active in it.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 struct Sub {
     /// `e^{λτ}` per mode.
     mu: Vec<C>,
@@ -281,16 +281,7 @@ impl Engine {
             dab1: row_major(&dab1),
             dag: row_major(&dag),
             rate_reads_road: (0..ne).filter(|&j| solver.e.row(j).iter().any(|x| *x != 0.0)).collect(),
-            full: Sub {
-                mu: Vec::new(),
-                ua: Vec::new(),
-                ub: Vec::new(),
-                u1: Vec::new(),
-                fa: Vec::new(),
-                fb: Vec::new(),
-                p: Vec::new(),
-                q: Vec::new(),
-            },
+            full: Sub::default(),
         };
         let all: Vec<usize> = (0..ne).collect();
         engine.full = engine.sub(solver.dt_s, &all);
@@ -316,16 +307,7 @@ impl Engine {
 
     /// The coefficients of a (sub-)step of `len_s`, with `P`, `Q` in the columns `active`.
     fn sub(&self, len_s: f64, active: &[usize]) -> Sub {
-        let mut m = Sub {
-            mu: Vec::new(),
-            ua: Vec::new(),
-            ub: Vec::new(),
-            u1: Vec::new(),
-            fa: Vec::new(),
-            fb: Vec::new(),
-            p: Vec::new(),
-            q: Vec::new(),
-        };
+        let mut m = Sub::default();
         self.sub_into(len_s, active, &mut m);
         m
     }
