@@ -1,1 +1,0 @@
-/dev/fd/3: line 93: batch: command not found
