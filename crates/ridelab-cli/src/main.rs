@@ -63,9 +63,9 @@ use std::process::ExitCode;
 /// Road vehicles over road profiles: ride comfort, tyre forces, modes.
 #[derive(Parser)]
 #[command(name = "ridelab", version, about, long_about = None)]
-struct Cli {
+pub(crate) struct Cli {
     #[command(subcommand)]
-    command: Command,
+    pub(crate) command: Command,
 }
 
 /// A batch that ran to the end with failed jobs: its tables hold the others (exit code 5).
@@ -93,7 +93,7 @@ mod exit_code {
 }
 
 #[derive(Subcommand)]
-enum Command {
+pub(crate) enum Command {
     /// Runs the main job on built-in defaults (no files needed): the Sapienza car over its hump
     /// course against the measurements, the bus on a class C road, the 12-DOF car with the three
     /// contact models, and an HTML report.
@@ -124,8 +124,10 @@ enum Command {
     /// Runs (or resumes) a batch from a TOML manifest: profiles × vehicles × speeds × contact
     /// models → runs, segments and contact-model Δ tables in CSV and Parquet under --out.
     Batch(commands::batch::Args),
-    /// Writes the HTML report of a batch's results folder: distributions of a_w, a_w and the
-    /// contact models' Δ against the road's MRI (interactive), the worst roads, the tables.
+    /// Writes the HTML report of a saved result: a batch's results folder (distributions of a_w,
+    /// a_w and the contact models' Δ against the road's MRI, the worst roads with their own ride
+    /// pages, the tables) or a saved ride (ridelab ride --format json, or its --out folder),
+    /// whose rides are driven again and must give the saved numbers.
     Report(commands::report::Args),
     /// Prints the continuous state-space matrices (A, B0, B1, C, D0, D1) of a vehicle as JSON.
     Ss(commands::ss::Args),

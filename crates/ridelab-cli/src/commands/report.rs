@@ -1,55 +1,221 @@
-//! `ridelab report`: the HTML report of a batch's results (`ridelab::report::batch`).
+//! `ridelab report`: the HTML report of a saved result — a batch's results folder
+//! (`ridelab::report::batch`, with the worst roads' own ride pages), a saved ride
+//! (`ridelab ride --format json`'s document, or the `ride.json` of a `ridelab ride --out` folder)
+//! or one batch job file (`runs/NNNNNN.json`).
+//!
+//! A ride page needs every run's time histories and the vehicle's transfer functions, which a
+//! saved result does not keep (a batch keeps each ride's numbers only). So a saved ride or job is
+//! driven again from what made it — the ride's command line, the batch's `batch.json` — in the
+//! working directory it ran in, and the page is drawn only when the rides give the saved numbers
+//! again (every one within `ridelab::study::batch::RERUN_TOLERANCE`): a report cannot show rides
+//! other than the saved ones.
 
-use std::path::PathBuf;
+use clap::Parser;
+use ridelab::report::batch::{self, RidePage};
+use ridelab::report::output::STDOUT;
+use ridelab::study::batch::{Batch, first_difference};
+use std::path::{Path, PathBuf};
 
 /// Arguments of `ridelab report`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The folder `ridelab batch --out` wrote (runs.csv, deltas.csv, runs/)
+    /// A batch's results folder (ridelab batch --out), a saved ride (the JSON of ridelab ride
+    /// --format json, or a ridelab ride --out folder) or a batch job file (runs/NNNNNN.json)
     pub results: PathBuf,
-    /// The HTML file to write (- for standard output) [default: RESULTS/report.html]
+    /// The HTML file to write (- for standard output) [default: RESULTS/report.html for a folder,
+    /// RESULTS with .html for a file]
     #[arg(long, short = 'o')]
     pub out: Option<String>,
+    /// For a batch: no ride pages of the worst roads (they drive those jobs again).
+    #[arg(long)]
+    pub no_ride_pages: bool,
+}
+
+fn bad(m: String) -> anyhow::Error {
+    ridelab::Error::InvalidRequest(m).into()
 }
 
 pub fn run(a: &Args) -> anyhow::Result<()> {
-    if a.results.is_file() {
-        return Err(ridelab::Error::InvalidRequest(format!(
-            "{}: a file; `ridelab report` reads a batch's results folder (ridelab batch --out); a ride's report is \
-             written by `ridelab ride … --report FILE`",
-            a.results.display()
-        ))
-        .into());
+    let given = &a.results;
+    let is_batch = given.join("runs.csv").is_file();
+    let saved_ride = if given.is_dir() {
+        given.join(super::ride::SAVED_RIDE)
+    } else {
+        given.clone()
+    };
+    let out = a.out.clone().unwrap_or_else(|| {
+        if given.is_dir() {
+            given.join("report.html").display().to_string()
+        } else {
+            given.with_extension("html").display().to_string()
+        }
+    });
+    // The output's path before any change of the working directory.
+    let out_path = if out == STDOUT {
+        PathBuf::from(STDOUT)
+    } else {
+        std::path::absolute(&out).map_err(|e| ridelab::Error::io(&out, e))?
+    };
+    if is_batch {
+        return batch_page(given, &out, &out_path, !a.no_ride_pages);
     }
-    let results = ridelab::report::batch::read_batch(&a.results)?;
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| a.results.join("report.html").display().to_string());
-    // The links to the job files: relative when the page lands in the results folder, else by
-    // the folder's absolute path.
-    let folder = std::fs::canonicalize(&a.results)?;
-    let beside = out != ridelab::report::output::STDOUT
-        && std::path::Path::new(&out)
-            .parent()
-            .map(|p| {
-                if p.as_os_str().is_empty() {
-                    std::path::Path::new(".")
-                } else {
-                    p
-                }
-            })
-            .and_then(|p| std::fs::canonicalize(p).ok())
-            .is_some_and(|p| p == folder);
+    if !saved_ride.is_file() {
+        return Err(bad(format!(
+            "{}: neither a batch's results folder (no runs.csv) nor a saved ride (no {})",
+            given.display(),
+            super::ride::SAVED_RIDE
+        )));
+    }
+    let text = std::fs::read_to_string(&saved_ride).map_err(|e| ridelab::Error::io(saved_ride.display(), e))?;
+    let doc: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| ridelab::Error::data_in(saved_ride.display(), format!("not JSON: {e}")))?;
+    let html = if doc.get("key").is_some() {
+        job_page(&saved_ride)?
+    } else {
+        ride_page(&saved_ride, &doc)?
+    };
+    write(&out, &out_path, &html)
+}
+
+fn write(out: &str, path: &Path, html: &str) -> anyhow::Result<()> {
+    ridelab::report::write_output(crate::output_path(&path.display().to_string()), html.as_bytes())?;
+    if out != STDOUT {
+        errln!("wrote {out}");
+    }
+    Ok(())
+}
+
+/// Changes to the working directory a saved result was made in, so that its relative paths
+/// name the same files.
+fn enter(working_dir: &Path, what: &Path) -> anyhow::Result<()> {
+    std::env::set_current_dir(working_dir).map_err(|e| {
+        ridelab::Error::io(
+            format!(
+                "{}: the folder it was made in, {} (its relative paths are relative to it)",
+                what.display(),
+                working_dir.display()
+            ),
+            e,
+        )
+        .into()
+    })
+}
+
+/// A batch's page, with the worst roads' ride pages under `RESULTS/rides/`.
+fn batch_page(folder: &Path, out: &str, out_path: &Path, ride_pages: bool) -> anyhow::Result<()> {
+    let results = batch::read_batch(folder)?;
+    let folder = std::fs::canonicalize(folder)?;
+    // The links to the job files and ride pages: relative when the page lands in the results
+    // folder, else by the folder's absolute path.
+    let beside = out != STDOUT && out_path.parent().and_then(|p| std::fs::canonicalize(p).ok()) == Some(folder.clone());
     let links_to = if beside {
         String::new()
     } else {
         format!("{}/", folder.display())
     };
-    let html = ridelab::report::batch::batch_report(&results, &links_to)?;
-    ridelab::report::write_output(crate::output_path(&out), html.as_bytes())?;
-    if out != ridelab::report::output::STDOUT {
-        errln!("wrote {out} ({} runs)", results.runs.rows.len());
+    let pages: Vec<RidePage> = if ride_pages {
+        // A folder an older ridelab wrote has no batch.json: its page, without ride pages.
+        let reopened = Batch::reopen(&folder)
+            .map_err(anyhow::Error::from)
+            .and_then(|(b, working_dir)| enter(&working_dir, &folder).map(|()| b))
+            .map_err(|e| e.to_string());
+        let pages = batch::write_ride_pages(&folder, &results, reopened.as_ref().map_err(String::as_str))?;
+        for p in &pages {
+            if let Err(why) = &p.page {
+                errln!("warning: no ride page for {}: {why}", p.job_file);
+            }
+        }
+        pages
+    } else {
+        Vec::new()
+    };
+    let html = batch::batch_report(&results, &links_to, &pages)?;
+    ridelab::report::write_output(crate::output_path(&out_path.display().to_string()), html.as_bytes())?;
+    if out != STDOUT {
+        let made = pages.iter().filter(|p| p.page.is_ok()).count();
+        errln!(
+            "wrote {out} ({} runs; {made} ride pages in {})",
+            results.runs.rows.len(),
+            folder.join("rides").display()
+        );
     }
     Ok(())
+}
+
+/// One batch job's ride page: the job driven again from its batch's `batch.json`.
+fn job_page(job_file: &Path) -> anyhow::Result<String> {
+    let job_file = std::fs::canonicalize(job_file)?;
+    let runs = job_file.parent().filter(|p| p.file_name().is_some_and(|n| n == "runs"));
+    let index = job_file
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .and_then(|s| s.parse::<usize>().ok());
+    let (Some(folder), Some(index)) = (runs.and_then(Path::parent), index) else {
+        return Err(bad(format!(
+            "{}: a batch job file is runs/NNNNNN.json inside a batch's results folder",
+            job_file.display()
+        )));
+    };
+    let (b, working_dir) = Batch::reopen(folder)?;
+    enter(&working_dir, folder)?;
+    let done = b.rerun(index)?;
+    let job = &b.jobs()[index];
+    Ok(ridelab::report::html::ride_report(
+        &ridelab::report::html::RideReport {
+            vehicle_name: &job.vehicle,
+            road_name: job.road.name(),
+            vehicle: &done.vehicle,
+            profile: &done.profile,
+            runs: &done.rides,
+        },
+    )?)
+}
+
+/// A saved ride's page: its command line run again with the series recorded.
+fn ride_page(path: &Path, doc: &serde_json::Value) -> anyhow::Result<String> {
+    let command: Option<Vec<&str>> = doc
+        .get("command")
+        .and_then(|c| c.as_array())
+        .and_then(|c| c.iter().map(|a| a.as_str()).collect());
+    let (Some(command), Some(working_dir)) = (command, doc.get("working_dir").and_then(|d| d.as_str())) else {
+        return Err(bad(format!(
+            "{}: not a saved ride: no command line and working directory (a saved ride is what `ridelab ride \
+             --format json` prints or the {} of `ridelab ride --out`)",
+            path.display(),
+            super::ride::SAVED_RIDE
+        )));
+    };
+    let cli = crate::Cli::try_parse_from(std::iter::once("ridelab").chain(command.iter().copied()))
+        .map_err(|e| bad(format!("{}: its command line no longer parses: {e}", path.display())))?;
+    let crate::Command::Ride(mut args) = cli.command else {
+        return Err(bad(format!(
+            "{}: its command line is not a `ridelab ride`",
+            path.display()
+        )));
+    };
+    // Drawn here, so nothing is written where the saved ride wrote.
+    args.out = None;
+    args.report = Some(STDOUT.into());
+    enter(Path::new(working_dir), path)?;
+    let done = super::ride::execute(&args)?;
+    let again = serde_json::to_value(&done.rides)?;
+    if let Some(d) = first_difference("runs", &doc["runs"], &again) {
+        return Err(bad(format!(
+            "{}: driven again, the ride does not give its saved numbers ({d}); its vehicle or road file changed \
+             since, or another ridelab version made it",
+            path.display()
+        )));
+    }
+    let first = done
+        .doc
+        .resolve(&super::speed_set(&args.vehicle.set, args.speeds.speed[0]))?;
+    Ok(ridelab::report::html::ride_report(
+        &ridelab::report::html::RideReport {
+            vehicle_name: &args.vehicle.vehicle,
+            road_name: args.road.source.spec(),
+            vehicle: &first,
+            profile: &done.profile,
+            runs: &done.rides,
+        },
+    )?)
 }

@@ -70,11 +70,49 @@ pub struct Args {
 /// (or after one was interrupted), so a folder without it holds an incomplete set.
 pub const OUT_MANIFEST: &str = "ridelab-outputs.json";
 
+/// The file in an `--out` folder that holds the ride's results as `--format json` prints them,
+/// with the command that made them ([`document`]); `ridelab report` reads it.
+pub const SAVED_RIDE: &str = "ride.json";
+
+/// A finished `ridelab ride`: the vehicle's model, the first run's road (for a bump, laid out
+/// for its vehicle and speed), every run's ride (series recorded when `--out` or `--report` asked
+/// for them), and the plan's warnings.
+pub struct Done {
+    pub doc: vehicle::ModelDoc,
+    pub profile: ridelab::road::Profile,
+    pub rides: Vec<Ride>,
+    pub warnings: Vec<String>,
+}
+
 /// Runs `ridelab ride` and prints the results.
 pub fn run(a: &Args) -> anyhow::Result<()> {
+    let (vehicle, set, speeds_kmh) = (a.vehicle.vehicle.as_str(), a.vehicle.set.as_str(), &a.speeds.speed[..]);
+    let road = a.road.source.spec();
+    let done = execute(a)?;
+    let rides = &done.rides;
+    if let Some(path) = a.report.as_deref() {
+        let first = done.doc.resolve(&super::speed_set(set, speeds_kmh[0]))?;
+        let html = ridelab::report::html::ride_report(&RideReport {
+            vehicle_name: vehicle,
+            road_name: road,
+            vehicle: &first,
+            profile: &done.profile,
+            runs: rides,
+        })?;
+        ridelab::report::write_output(crate::output_path(path), html.as_bytes())?;
+    }
+    for w in &done.warnings {
+        errln!("warning: {w}");
+    }
+    report(vehicle, road, rides, &done.warnings, a.output.format)
+}
+
+/// The rides of `a` (each run's files under `--out` written as it finishes, the folder's listing
+/// last), nothing printed but the notes.
+pub fn execute(a: &Args) -> anyhow::Result<Done> {
     let bad = |m: String| -> anyhow::Error { ridelab::Error::InvalidRequest(m).into() };
     let (vehicle, set, speeds_kmh) = (a.vehicle.vehicle.as_str(), a.vehicle.set.as_str(), &a.speeds.speed[..]);
-    let (segment_m, format) = (a.segment, a.output.format);
+    let segment_m = a.segment;
     let out_format: TableFormat = a.out_format.into();
     let dt_ms = a.step.dt_ms;
     if !(dt_ms.is_finite() && dt_ms > 0.0) {
@@ -188,6 +226,10 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         written.extend(files);
     }
     if let Some(dir) = out_dir {
+        let rides: Vec<&Ride> = runs.iter().map(|(_, r)| r).collect();
+        let saved = document(vehicle, road, &rides, &warnings);
+        ridelab::report::write_output(&dir.join(SAVED_RIDE), serde_json::to_string_pretty(&saved)?.as_bytes())?;
+        written.push(SAVED_RIDE.into());
         let listing = json!({
             "complete": true,
             "vehicle": vehicle, "road": road,
@@ -204,21 +246,31 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         );
     }
     let (profiles, rides): (Vec<_>, Vec<Ride>) = runs.into_iter().unzip();
-    if let Some(path) = a.report.as_deref() {
-        let first = doc.resolve(&super::speed_set(set, speeds_kmh[0]))?;
-        let html = ridelab::report::html::ride_report(&RideReport {
-            vehicle_name: vehicle,
-            road_name: road,
-            vehicle: &first,
-            profile: &profiles[0],
-            runs: &rides,
-        })?;
-        ridelab::report::write_output(crate::output_path(path), html.as_bytes())?;
-    }
-    for w in &warnings {
-        errln!("warning: {w}");
-    }
-    report(vehicle, road, &rides, &warnings, format)
+    let profile = profiles.into_iter().next().map(std::borrow::Cow::into_owned);
+    let profile = profile.ok_or_else(|| bad("no runs".into()))?;
+    drop(plan);
+    Ok(Done {
+        doc,
+        profile,
+        rides,
+        warnings,
+    })
+}
+
+/// The rides as one JSON document: vehicle, road, warnings, the serialised [`Ride`]s, and what
+/// `ridelab report` needs to draw them again — the command line that made them (`null` when
+/// this process is not `ridelab ride`, or its arguments are not UTF-8), the working directory
+/// its relative paths are relative to, and the ridelab version.
+pub fn document(vehicle: &str, road: &str, runs: &[&Ride], warnings: &[String]) -> serde_json::Value {
+    let args: Option<Vec<String>> = std::env::args_os().skip(1).map(|a| a.into_string().ok()).collect();
+    let command = args.filter(|a| a.first().map(String::as_str) == Some("ride"));
+    let working_dir = std::env::current_dir()
+        .ok()
+        .and_then(|d| d.into_os_string().into_string().ok());
+    json!({
+        "vehicle": vehicle, "road": road, "warnings": warnings, "runs": runs,
+        "command": command, "working_dir": working_dir, "ridelab": env!("CARGO_PKG_VERSION"),
+    })
 }
 
 /// Writes a run's time histories (`t_s` and every output, `NAME_UNIT`) and their Welch PSDs
@@ -276,7 +328,7 @@ pub fn report(vehicle: &str, road: &str, runs: &[Ride], warnings: &[String], for
         }
     }
     if format == Format::Json {
-        return super::print_json(&json!({ "vehicle": vehicle, "road": road, "warnings": warnings, "runs": runs }));
+        return super::print_json(&document(vehicle, road, &runs.iter().collect::<Vec<_>>(), warnings));
     }
     let print = |t: &rows::Rows| out!("{}", render(&t.names(), &t.rows));
     for r in runs {

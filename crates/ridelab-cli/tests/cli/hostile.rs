@@ -565,11 +565,14 @@ fn ride_out_cleans_stale_temporaries_and_lists_what_it_wrote() {
         .iter()
         .map(|f| f.as_str().unwrap())
         .collect();
-    assert_eq!(files, ["golden-car_80kmh_time.csv", "golden-car_80kmh_psd.csv"]);
+    assert_eq!(
+        files,
+        ["golden-car_80kmh_time.csv", "golden-car_80kmh_psd.csv", "ride.json"]
+    );
     for f in &files {
         assert!(out.join(f).exists());
     }
-    assert!(stderr(&v).contains("wrote 2 files"));
+    assert!(stderr(&v).contains("wrote 3 files"));
     // 16: column names carry units; numbers are in shortest form.
     let time = std::fs::read_to_string(out.join(files[0])).unwrap();
     let header = time.lines().next().unwrap();

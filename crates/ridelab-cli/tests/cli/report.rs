@@ -27,7 +27,7 @@ seed = 3
         .ok();
     let ran = ridelab(&["report", out.to_str().unwrap()]).ok();
     assert!(
-        ran.stderr.contains("wrote") && ran.stderr.contains("(24 runs)"),
+        ran.stderr.contains("wrote") && ran.stderr.contains("(24 runs; 6 ride pages in"),
         "{}",
         ran.stderr
     );
@@ -41,14 +41,52 @@ seed = 3
     // Charts: a distribution and a_w against MRI per seat, Δ a_w and Δ σ_F against MRI.
     assert_eq!(html.matches("<div class=\"chart\" data-chart=").count(), 6);
     assert!(html.contains("distribution of a_w over the roads") && html.contains("against the road's MRI"));
-    // The worst roads: six at 90 km/h with point contact, each linked to its job file.
+    // The worst roads: six at 90 km/h with point contact, each linked to its job file and to
+    // its ride page, the job driven again.
     let worst = &html[html.find("<h3>The worst roads</h3>").unwrap()..];
     let worst = &worst[..worst.find("</table>").unwrap()];
     assert_eq!(worst.matches("<a href=\"runs/").count(), 6, "{worst}");
+    assert_eq!(worst.matches("<a href=\"rides/").count(), 6, "{worst}");
     for link in worst.split("<a href=\"").skip(1) {
         let file = &link[..link.find('"').unwrap()];
         assert!(out.join(file).is_file(), "{file}");
     }
+    // A ride page is the ride report of the job's road: every speed × contact model, its figures
+    // along the road; the same page as the job file's own report.
+    let page = std::fs::read_to_string(out.join("rides/000002.html")).unwrap();
+    assert!(
+        page.contains("synthetic class C") && page.contains("seed=5"),
+        "the job's road"
+    );
+    for run in ["60 km/h, point", "60 km/h, cams", "90 km/h, point", "90 km/h, cams"] {
+        assert!(page.contains(run), "{run}");
+    }
+    let alone = dir.join("job2.html");
+    ridelab(&["report", out.join("runs/000002.json").to_str().unwrap()])
+        .opt("--out", alone.to_str().unwrap())
+        .ok();
+    assert_eq!(std::fs::read_to_string(&alone).unwrap(), page);
+    // A job file whose numbers the job no longer gives: no page (the earlier one removed), the
+    // reason on the batch page and on stderr; the job file alone is refused.
+    let job = out.join("runs/000002.json");
+    let kept = std::fs::read_to_string(&job).unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&kept).unwrap();
+    let aw = doc["runs"][0]
+        .as_array_mut()
+        .unwrap()
+        .iter_mut()
+        .find(|c| c[0] == "driver_seat_acceleration.aw_m_s2")
+        .unwrap();
+    aw[1] = serde_json::json!(aw[1].as_f64().unwrap() * 1.001);
+    std::fs::write(&job, doc.to_string()).unwrap();
+    let ran = ridelab(&["report", out.to_str().unwrap()]).ok();
+    assert!(ran.stderr.contains("no ride page for runs/000002.json") && ran.stderr.contains("saved numbers"));
+    assert!(!out.join("rides/000002.html").exists());
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.contains("not made: ") && html.matches("<a href=\"rides/").count() == 5);
+    ridelab(&["report", job.to_str().unwrap()])
+        .fails_cleanly(2, &["000002.json", "driven again", "driver_seat_acceleration.aw_m_s2"]);
+    std::fs::write(&job, kept).unwrap();
     // Self-contained, tables collapsed with their CSV buttons.
     assert!(!html.contains("src=\"http") && !html.contains("href=\"http"));
     assert!(html.contains("<details class=\"table\"><summary>runs — 24 rows</summary>"));
@@ -64,16 +102,93 @@ seed = 3
         .skip(1)
         .map(|l| &l[..l.find('"').unwrap()])
         .collect();
-    assert_eq!(links.len(), 6);
+    assert_eq!(links.len(), 12);
     for link in links {
-        assert!(link.starts_with(&format!("{}/runs/", folder.display())), "{link}");
+        assert!(
+            link.starts_with(&format!("{}/runs/", folder.display()))
+                || link.starts_with(&format!("{}/rides/", folder.display())),
+            "{link}"
+        );
         assert!(std::path::Path::new(link).is_file(), "{link}");
     }
+    // Without ride pages: none made, none linked.
+    std::fs::remove_dir_all(out.join("rides")).unwrap();
+    ridelab(&["report", out.to_str().unwrap(), "--no-ride-pages"]).ok();
+    assert!(!out.join("rides").exists());
+    assert!(
+        !std::fs::read_to_string(out.join("report.html"))
+            .unwrap()
+            .contains("href=\"rides/")
+    );
     // Standard output, and the refusals.
     let to_stdout = ridelab(&["report", out.to_str().unwrap()]).opt("--out", "-").ok();
     assert!(to_stdout.stdout.starts_with("<!DOCTYPE html>"));
-    ridelab(&["report", dir.to_str().unwrap()]).fails_cleanly(2, &["no runs.csv here", "ridelab batch --out"]);
-    ridelab(&["report", manifest.to_str().unwrap()]).fails_cleanly(2, &["a file", "ridelab ride"]);
+    ridelab(&["report", dir.to_str().unwrap()]).fails_cleanly(2, &["no runs.csv", "no ride.json"]);
+    ridelab(&["report", manifest.to_str().unwrap()]).fails_cleanly(2, &["batch.toml", "not JSON"]);
     std::fs::write(dir.join("runs.csv"), "a,b\n1,2\n").unwrap();
     ridelab(&["report", dir.to_str().unwrap()]).fails_cleanly(2, &["not a batch's runs table", "no column road"]);
+}
+
+/// A saved ride (`ridelab ride --format json`, or the `ride.json` of `--out`) gets the report
+/// `ridelab ride --report` writes, byte for byte, from any working directory; a saved ride whose
+/// numbers a new run does not give again is refused, naming the first difference.
+#[test]
+fn a_saved_ride_gets_its_report_again() {
+    let dir = temp_dir("report-ride");
+    let road = dir.join("road.csv");
+    ridelab(&["road", "generate", "--class", "C", "--length", "200", "--seed", "4"])
+        .opt("-o", road.to_str().unwrap())
+        .ok();
+    let ride = [
+        "ride",
+        "golden-car",
+        "--road",
+        "road.csv",
+        "--speed",
+        "50,80",
+        "--contact",
+        "point,average",
+        "--segment",
+        "50",
+    ];
+    let direct = ridelab(&ride).in_dir(&dir).opt("--report", "direct.html").ok();
+    let saved = ridelab(&ride).in_dir(&dir).opt("--format", "json").ok();
+    std::fs::write(dir.join("ride.json"), &saved.stdout).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&saved.stdout).unwrap();
+    assert_eq!(doc["command"][0], "ride");
+    assert_eq!(
+        doc["command"][3], "road.csv",
+        "the command line as given, its paths relative"
+    );
+    // From elsewhere: the relative road path is the saved working directory's.
+    let elsewhere = temp_dir("report-ride-elsewhere");
+    let page = dir.join("again.html");
+    ridelab(&["report", dir.join("ride.json").to_str().unwrap()])
+        .in_dir(&elsewhere)
+        .opt("--out", page.to_str().unwrap())
+        .ok();
+    let direct_html = std::fs::read_to_string(dir.join("direct.html")).unwrap();
+    assert_eq!(std::fs::read_to_string(&page).unwrap(), direct_html);
+    drop(direct);
+    // An --out folder holds the same document; its report lands in the folder.
+    ridelab(&ride).in_dir(&dir).opt("--out", "series").ok();
+    let listing = std::fs::read_to_string(dir.join("series/ridelab-outputs.json")).unwrap();
+    assert!(listing.contains("\"ride.json\""), "{listing}");
+    ridelab(&["report", dir.join("series").to_str().unwrap()]).ok();
+    assert_eq!(
+        std::fs::read_to_string(dir.join("series/report.html")).unwrap(),
+        direct_html
+    );
+    // The road changed since: refused, nothing written.
+    ridelab(&["road", "generate", "--class", "D", "--length", "200", "--seed", "4"])
+        .opt("-o", road.to_str().unwrap())
+        .ok();
+    let target = dir.join("changed.html");
+    ridelab(&["report", dir.join("ride.json").to_str().unwrap()])
+        .opt("--out", target.to_str().unwrap())
+        .fails_cleanly(2, &["ride.json", "does not give its saved numbers", "runs[0]."]);
+    assert!(!target.exists());
+    // Not a saved ride: a ride's JSON of another command, or no command line.
+    std::fs::write(dir.join("other.json"), r#"{"runs": []}"#).unwrap();
+    ridelab(&["report", dir.join("other.json").to_str().unwrap()]).fails_cleanly(2, &["not a saved ride"]);
 }

@@ -11,8 +11,10 @@
 //! first seat at the highest speed with the reference contact model), each with its job file;
 //! then the tables, collapsed, each saved as CSV from the page.
 //!
-//! Nothing is recomputed: the values are the batch's own. A road's ride report needs its profile
-//! and recorded series, which a batch does not keep: rerun `ridelab ride` on the road for it.
+//! The values are the batch's own, nothing recomputed. A worst road's own ride page needs its
+//! profile and time histories, which a batch does not keep (for thousands of profiles they would
+//! take gigabytes): [`write_ride_pages`] drives each of those jobs again from the batch's saved
+//! settings (`batch.json`) and refuses a page whose rides do not give the job file's numbers.
 
 use super::html::escape;
 use super::interactive::{Abscissa, Chart, Data, Stepped, chart_html};
@@ -199,9 +201,158 @@ fn kind_style(kinds: &[Kind], k: usize) -> LineStyle {
     LineStyle::grid(si, ci).unwrap_or_else(|| LineStyle::auto(k))
 }
 
-/// Renders the batch report. `links_to` leads the links to the job files (`runs/…`): empty for a
-/// page written in the results folder, else the folder's path as the page will reach it.
-pub fn batch_report(b: &BatchResults, links_to: &str) -> Result<String, Error> {
+/// The worst roads of one vehicle: the rows of the largest a_w of its first seat with values, at
+/// the highest speed with the first contact model run there, largest first.
+struct Worst {
+    seat: String,
+    speed_kmh: f64,
+    contact: String,
+    rows: Vec<usize>,
+}
+
+/// How many worst roads a vehicle's section lists.
+pub const WORST_ROADS: usize = 10;
+
+fn worst_roads(b: &BatchResults, vehicle: &str) -> Option<Worst> {
+    let runs = &b.runs;
+    let (c_vehicle, c_speed, c_contact) = (
+        runs.column("vehicle")?,
+        runs.column("speed_kmh")?,
+        runs.column("contact")?,
+    );
+    let rows: Vec<usize> = (0..runs.rows.len())
+        .filter(|&i| runs.rows[i][c_vehicle] == vehicle)
+        .collect();
+    let (seat, c) = runs.columns.iter().enumerate().find_map(|(c, name)| {
+        let seat = name.strip_suffix(".aw_m_s2")?;
+        rows.iter()
+            .any(|&i| runs.number(i, c).is_finite())
+            .then(|| (seat.to_string(), c))
+    })?;
+    let fastest = rows
+        .iter()
+        .map(|&i| runs.number(i, c_speed))
+        .filter(|s| s.is_finite())
+        .fold(None, |a: Option<f64>, s| Some(a.map_or(s, |a| a.max(s))))?;
+    let at_fastest = |i: &usize| runs.number(*i, c_speed).to_bits() == fastest.to_bits();
+    let contact = runs.rows[*rows.iter().find(|i| at_fastest(i))?][c_contact].clone();
+    let mut worst: Vec<usize> = rows
+        .iter()
+        .copied()
+        .filter(|i| at_fastest(i) && runs.rows[*i][c_contact] == contact && runs.number(*i, c).is_finite())
+        .collect();
+    worst.sort_by(|&a, &b| runs.number(b, c).total_cmp(&runs.number(a, c)));
+    worst.truncate(WORST_ROADS);
+    Some(Worst {
+        seat,
+        speed_kmh: fastest,
+        contact,
+        rows: worst,
+    })
+}
+
+/// The job file (`runs/…`) of `road` with `vehicle`.
+fn job_file<'b>(b: &'b BatchResults, road: &str, vehicle: &str) -> Option<&'b str> {
+    b.job_files
+        .iter()
+        .find(|(r, v, _)| r == road && v == vehicle)
+        .map(|(_, _, f)| f.as_str())
+}
+
+/// A worst road's own ride page: its job file (`runs/NNNNNN.json`) and the page
+/// (`rides/NNNNNN.html`, both relative to the results folder), or why the page was not made.
+#[derive(Debug, Clone)]
+pub struct RidePage {
+    /// The job file, relative to the results folder.
+    pub job_file: String,
+    /// The page, relative to the results folder, or why it was not made.
+    pub page: Result<String, String>,
+}
+
+/// Writes the ride page of every worst road (at most [`WORST_ROADS`] a vehicle) under
+/// `folder/rides/`: each job driven again from the batch's saved settings
+/// ([`crate::study::batch::Batch::rerun`], which checks that it gives the job file's numbers) and
+/// drawn as `ridelab ride --report` draws a ride. The manifest's relative paths resolve against
+/// the working directory, which the caller sets to the batch's (returned by
+/// [`crate::study::batch::Batch::reopen`]). A job that cannot be driven again (an input changed or
+/// gone) gets its reason instead of a page, and an earlier page of it is removed; `batch` is the
+/// reason for every road when the batch cannot be reopened. Failing to write a page is an error.
+pub fn write_ride_pages(
+    folder: &Path,
+    b: &BatchResults,
+    batch: Result<&crate::study::batch::Batch, &str>,
+) -> Result<Vec<RidePage>, Error> {
+    let mut pages = Vec::new();
+    let vehicles = distinct(
+        b.runs
+            .column("vehicle")
+            .into_iter()
+            .flat_map(|c| b.runs.rows.iter().map(move |r| r[c].clone())),
+    );
+    let c_road = b.runs.column("road");
+    for vehicle in &vehicles {
+        let (Some(w), Some(c_road)) = (worst_roads(b, vehicle), c_road) else {
+            continue;
+        };
+        for &i in &w.rows {
+            let road = &b.runs.rows[i][c_road];
+            let Some(file) = job_file(b, road, vehicle) else {
+                continue;
+            };
+            let index = file
+                .strip_prefix("runs/")
+                .and_then(|f| f.strip_suffix(".json"))
+                .and_then(|n| n.parse::<usize>().ok());
+            let page_of = |index: usize| format!("rides/{index:06}.html");
+            let rerun = |k: usize| {
+                batch
+                    .map_err(str::to_string)
+                    .and_then(|b| b.rerun(k).map_err(|e| e.to_string()))
+            };
+            let page = match index.map(|k| (k, rerun(k))) {
+                None => Err(format!("{file}: not a job file's name")),
+                Some((k, Err(why))) => {
+                    // A page of an earlier report would no longer be this job's.
+                    let stale = folder.join(page_of(k));
+                    match std::fs::remove_file(&stale) {
+                        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                            return Err(Error::io(format!("{}: cannot remove", stale.display()), e));
+                        }
+                        _ => {}
+                    }
+                    Err(why)
+                }
+                Some((k, Ok(done))) => {
+                    let html = super::html::ride_report(&super::html::RideReport {
+                        vehicle_name: vehicle,
+                        road_name: road,
+                        vehicle: &done.vehicle,
+                        profile: &done.profile,
+                        runs: &done.rides,
+                    })?;
+                    let page = page_of(k);
+                    let path = folder.join(&page);
+                    if let Some(dir) = path.parent() {
+                        std::fs::create_dir_all(dir)
+                            .map_err(|e| Error::io(format!("{}: cannot create", dir.display()), e))?;
+                    }
+                    super::write_output(&path, html.as_bytes())?;
+                    Ok(page)
+                }
+            };
+            pages.push(RidePage {
+                job_file: file.to_string(),
+                page,
+            });
+        }
+    }
+    Ok(pages)
+}
+
+/// Renders the batch report. `links_to` leads the links to the job files (`runs/…`) and ride
+/// pages (`rides/…`, those of `pages`): empty for a page written in the results folder, else the
+/// folder's path as the page will reach it.
+pub fn batch_report(b: &BatchResults, links_to: &str, pages: &[RidePage]) -> Result<String, Error> {
     let runs = &b.runs;
     let need = |name: &str| {
         runs.column(name)
@@ -507,70 +658,45 @@ pub fn batch_report(b: &BatchResults, links_to: &str) -> Result<String, Error> {
             chart_id += 1;
         }
         html += "</figure>\n";
-        // The worst roads, by the vehicle's first seat with values.
-        let own_seat = seats.iter().find(|seat| {
-            let c = col(&format!("{seat}.aw_m_s2"));
-            rows.iter().any(|&i| runs.number(i, c).is_finite())
-        });
-        if let (Some(seat), Some(fastest)) = (
-            own_seat,
-            kinds
-                .iter()
-                .map(|k| k.speed_kmh)
-                .fold(None, |a: Option<f64>, s| Some(a.map_or(s, |a| a.max(s)))),
-        ) {
-            let c = col(&format!("{seat}.aw_m_s2"));
-            let reference = kinds.iter().find(|k| k.speed_kmh == fastest).map(|k| k.contact.clone());
-            let mut worst: Vec<usize> = rows
-                .iter()
-                .copied()
-                .filter(|&i| {
-                    runs.number(i, c_speed).to_bits() == fastest.to_bits()
-                        && Some(&runs.rows[i][c_contact]) == reference.as_ref()
-                })
-                .filter(|&i| runs.number(i, c).is_finite())
-                .collect();
-            worst.sort_by(|&a, &b| runs.number(b, c).total_cmp(&runs.number(a, c)));
-            worst.truncate(10);
-            let mut rows_w = Vec::new();
-            for &i in &worst {
-                let road = &runs.rows[i][c_road];
-                let file = b
-                    .job_files
-                    .iter()
-                    .find(|(r, v, _)| r == road && v == vehicle)
-                    .map(|(_, _, f)| format!("{links_to}{f}"));
-                rows_w.push((
-                    vec![
-                        road.clone(),
-                        super::rows::num(runs.number(i, c_mri), 3),
-                        runs.column("iri_left_m_per_km")
-                            .map_or("-".into(), |ci| super::rows::num(runs.number(i, ci), 3)),
-                        super::rows::num(runs.number(i, c), 3),
-                        crate::comfort::assess::comfort_labels(runs.number(i, c)).1.to_string(),
-                    ],
-                    file,
-                ));
-            }
+        if let Some(w) = worst_roads(b, vehicle) {
+            let c = col(&format!("{}.aw_m_s2", w.seat));
             let _ = write!(
                 html,
-                "<h3>The worst roads</h3>\n<p>The largest a_w of the {} at {} km/h with the {} model; each road's job \
-                 file holds its runs (a ride report of one road: <code>ridelab ride</code> on its profile with \
-                 <code>--report</code>).</p>\n<table><thead><tr><th>road</th><th>MRI [m/km]</th><th>IRI left [m/km]</th>\
-                 <th>a_w [m/s²]</th><th>comfort (Annex C)</th><th>job file</th></tr></thead><tbody>",
-                escape(seat),
-                fastest,
-                escape(reference.as_deref().unwrap_or("-"))
+                "<h3>The worst roads</h3>\n<p>The largest a_w of the {} at {} km/h with the {} model. Each road's \
+                 job file holds its runs; its ride page (every run of the road, its figures along the road) is the \
+                 job driven again from the batch's settings, checked to give the job file's numbers.</p>\n\
+                 <table><thead><tr><th>road</th><th>MRI [m/km]</th><th>IRI left [m/km]</th><th>a_w [m/s²]</th>\
+                 <th>comfort (Annex C)</th><th>ride page</th><th>job file</th></tr></thead><tbody>",
+                escape(&w.seat),
+                w.speed_kmh,
+                escape(&w.contact)
             );
-            for (cells, file) in rows_w {
+            for &i in &w.rows {
+                let road = &runs.rows[i][c_road];
+                let file = job_file(b, road, vehicle);
+                let cells = [
+                    road.clone(),
+                    super::rows::num(runs.number(i, c_mri), 3),
+                    runs.column("iri_left_m_per_km")
+                        .map_or("-".into(), |ci| super::rows::num(runs.number(i, ci), 3)),
+                    super::rows::num(runs.number(i, c), 3),
+                    crate::comfort::assess::comfort_labels(runs.number(i, c)).1.to_string(),
+                ];
                 html += "<tr>";
                 for c in cells {
                     let _ = write!(html, "<td>{}</td>", escape(&c));
                 }
+                let link = |f: &str| format!("<a href=\"{0}\">{0}</a>", escape(&format!("{links_to}{f}")));
+                let page = file
+                    .and_then(|f| pages.iter().find(|p| p.job_file == f))
+                    .map_or("-".to_string(), |p| match &p.page {
+                        Ok(page) => link(page),
+                        Err(why) => format!("<span class=\"label\">not made: {}</span>", escape(why)),
+                    });
                 let _ = write!(
                     html,
-                    "<td>{}</td></tr>",
-                    file.map_or("-".to_string(), |f| format!("<a href=\"{0}\">{0}</a>", escape(&f)))
+                    "<td>{page}</td><td>{}</td></tr>",
+                    file.map_or("-".to_string(), link)
                 );
             }
             html += "</tbody></table>\n";

@@ -25,11 +25,11 @@ use crate::road::synth::RoadSpec;
 use crate::vehicle::{SetChoice, load};
 #[cfg(feature = "rayon")]
 use rayon::prelude::*;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// A batch manifest (TOML). Paths are relative to the manifest's folder.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Manifest {
     /// Built-in vehicle names or model files.
@@ -91,7 +91,7 @@ fn default_aw_method() -> AwMethod {
 
 /// `[[synthetic]]`: `count` roads of one class (or Gd(n₀) and waviness), seeds `seed`,
 /// `seed + 1`, ….
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SyntheticSet {
     /// ISO 8608 class A–H.
@@ -540,18 +540,27 @@ struct JobFile {
     warnings: Vec<String>,
 }
 
-fn run_job(job: &Job, key: &str, m: &Manifest) -> Result<JobFile, Error> {
-    use serde_json::json;
+/// A job's rides: its road, the vehicle with the first speed's parameter set (for a report's
+/// transfer functions), and a ride per speed × contact model, in the tables' order.
+#[derive(Debug, Clone)]
+pub struct JobRides {
+    /// The road's profile.
+    pub profile: Profile,
+    /// What reading the road warned about.
+    pub warnings: Vec<String>,
+    /// The vehicle, resolved for the first speed.
+    pub vehicle: crate::vehicle::Vehicle,
+    /// The rides, speed by speed, each speed's contact models in the manifest's order.
+    pub rides: Vec<crate::ride::Ride>,
+}
+
+/// Drives job `job` at every speed with every contact model of `m`, recording `record`.
+fn ride_job(job: &Job, m: &Manifest, record: crate::ride::Record) -> Result<JobRides, Error> {
     let (profile, warnings) = load_road(&job.road, &m.read_options()?)?;
-    let (_, overall) = crate::roughness::iri::roughness(&profile, profile.length_m())?;
-    let fits = crate::roughness::iso8608::fit_profile(&profile)?;
-    let (gd, w) = fits
-        .first()
-        .map_or((f64::NAN, f64::NAN), |f| (f.1.gd_n0_m3, f.1.waviness));
     let doc = load(&job.vehicle)?;
     let contacts: Vec<Contact> = m.contacts.iter().map(|c| Contact::parse(c)).collect::<Result<_, _>>()?;
-    let mut runs = Vec::new();
-    let mut segments = Vec::new();
+    let mut rides = Vec::new();
+    let mut first = None;
     for &speed in &m.speeds_kmh {
         let choice = if m.set == "auto" {
             SetChoice::Auto { speed_kmh: speed }
@@ -559,59 +568,94 @@ fn run_job(job: &Job, key: &str, m: &Manifest) -> Result<JobFile, Error> {
             SetChoice::Named(m.set.clone())
         };
         let v = doc.resolve(&choice)?;
-        for (ci, c) in contacts.iter().enumerate() {
+        for c in &contacts {
             let mut request = Request::new(&v, &profile, speed)
                 .contact(*c)
                 .dt_s(m.dt_ms / 1000.0)
-                .aw_method(m.aw_method);
+                .aw_method(m.aw_method)
+                .record(record);
             request.segment_m = m.segment_m;
-            let r = crate::ride::run(&request)?;
-            let mut row: Vec<(String, serde_json::Value)> = vec![
+            rides.push(crate::ride::run(&request)?);
+        }
+        first.get_or_insert(v);
+    }
+    let vehicle = first.ok_or_else(|| Error::InvalidRequest("batch: a manifest without speeds".into()))?;
+    Ok(JobRides {
+        profile,
+        warnings,
+        vehicle,
+        rides,
+    })
+}
+
+/// A job's table rows: one per ride (every metric, with the road's IRI and ISO 8608 fit) and
+/// one per segment of each ride.
+type Rows = Vec<Vec<(String, serde_json::Value)>>;
+
+fn job_rows(job: &Job, m: &Manifest, done: &JobRides) -> Result<(Rows, Rows), Error> {
+    use serde_json::json;
+    let profile = &done.profile;
+    let (_, overall) = crate::roughness::iri::roughness(profile, profile.length_m())?;
+    let fits = crate::roughness::iso8608::fit_profile(profile)?;
+    let (gd, w) = fits
+        .first()
+        .map_or((f64::NAN, f64::NAN), |f| (f.1.gd_n0_m3, f.1.waviness));
+    let mut runs = Vec::new();
+    let mut segments = Vec::new();
+    let per_speed = m.contacts.len();
+    for (i, r) in done.rides.iter().enumerate() {
+        let (speed, contact) = (m.speeds_kmh[i / per_speed], &m.contacts[i % per_speed]);
+        let mut row: Vec<(String, serde_json::Value)> = vec![
+            ("road".into(), json!(job.road.name())),
+            ("vehicle".into(), json!(job.vehicle)),
+            ("speed_kmh".into(), json!(speed)),
+            ("contact".into(), json!(contact)),
+            ("length_m".into(), json!(profile.length_m())),
+            ("iri_left_m_per_km".into(), json!(overall.iri_left_m_per_km)),
+            // A one-track road has no right wheel path: a missing cell, not NaN.
+            ("iri_right_m_per_km".into(), json!(overall.iri_right_m_per_km)),
+            ("mri_m_per_km".into(), json!(overall.mri_m_per_km)),
+            ("gd_n0_m3".into(), json!(gd)),
+            ("waviness".into(), json!(w)),
+        ];
+        row.extend(super::metrics::ride_metrics(r).into_iter().map(|(k, v)| (k, json!(v))));
+        runs.push(row);
+        for s in &r.segments {
+            let mut srow: Vec<(String, serde_json::Value)> = vec![
                 ("road".into(), json!(job.road.name())),
                 ("vehicle".into(), json!(job.vehicle)),
                 ("speed_kmh".into(), json!(speed)),
-                ("contact".into(), json!(m.contacts[ci])),
-                ("length_m".into(), json!(profile.length_m())),
-                ("iri_left_m_per_km".into(), json!(overall.iri_left_m_per_km)),
-                // A one-track road has no right wheel path: a missing cell, not NaN.
-                ("iri_right_m_per_km".into(), json!(overall.iri_right_m_per_km)),
-                ("mri_m_per_km".into(), json!(overall.mri_m_per_km)),
-                ("gd_n0_m3".into(), json!(gd)),
-                ("waviness".into(), json!(w)),
+                ("contact".into(), json!(contact)),
+                ("start_m".into(), json!(s.start_m)),
+                ("end_m".into(), json!(s.end_m)),
+                ("mri_m_per_km".into(), json!(s.mri_m_per_km)),
             ];
-            row.extend(super::metrics::ride_metrics(&r).into_iter().map(|(k, v)| (k, json!(v))));
-            runs.push(row);
-            for s in &r.segments {
-                let mut srow: Vec<(String, serde_json::Value)> = vec![
-                    ("road".into(), json!(job.road.name())),
-                    ("vehicle".into(), json!(job.vehicle)),
-                    ("speed_kmh".into(), json!(speed)),
-                    ("contact".into(), json!(m.contacts[ci])),
-                    ("start_m".into(), json!(s.start_m)),
-                    ("end_m".into(), json!(s.end_m)),
-                    ("mri_m_per_km".into(), json!(s.mri_m_per_km)),
-                ];
-                srow.extend(
-                    s.seats
-                        .iter()
-                        .map(|seat| (format!("{}.aw_m_s2", seat.name), json!(seat.aw_m_s2))),
-                );
-                srow.extend(s.tyres.iter().map(|t| {
-                    (
-                        format!("{}.{}", t.wheel, super::metrics::DYNAMIC_FORCE_STD_N),
-                        json!(t.dynamic_force_std_n),
-                    )
-                }));
-                segments.push(srow);
-            }
+            srow.extend(
+                s.seats
+                    .iter()
+                    .map(|seat| (format!("{}.aw_m_s2", seat.name), json!(seat.aw_m_s2))),
+            );
+            srow.extend(s.tyres.iter().map(|t| {
+                (
+                    format!("{}.{}", t.wheel, super::metrics::DYNAMIC_FORCE_STD_N),
+                    json!(t.dynamic_force_std_n),
+                )
+            }));
+            segments.push(srow);
         }
     }
+    Ok((runs, segments))
+}
+
+fn run_job(job: &Job, key: &str, m: &Manifest) -> Result<JobFile, Error> {
+    let done = ride_job(job, m, crate::ride::Record::Summary)?;
+    let (runs, segments) = job_rows(job, m, &done)?;
     Ok(JobFile {
         key: key.to_string(),
         runs,
         segments,
         error: None,
-        warnings,
+        warnings: done.warnings,
     })
 }
 
@@ -724,6 +768,66 @@ fn delta_rows(runs: &[Vec<(String, serde_json::Value)>], reference: &str) -> Vec
     out
 }
 
+/// The file in a batch's output folder that says how the batch was asked for: the manifest, the
+/// folder its paths are relative to and the working directory the batch ran in, so that any of
+/// its jobs can be driven again with its time histories ([`Batch::reopen`], [`Batch::rerun`]):
+/// a batch keeps each ride's numbers, not its series, which for a study over thousands of
+/// profiles would take gigabytes.
+pub const SAVED_BATCH: &str = "batch.json";
+
+/// What [`SAVED_BATCH`] holds.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct SavedBatch {
+    manifest: Manifest,
+    /// The manifest's explicit (profile, vehicle) jobs, which its TOML form does not carry.
+    pairs: Vec<(String, String)>,
+    /// The folder the manifest's paths are relative to, as given.
+    base: PathBuf,
+    /// The working directory the batch ran in (what a relative `base` is relative to).
+    working_dir: PathBuf,
+    /// The ridelab version that wrote it.
+    ridelab: String,
+}
+
+/// How far a number of a job run again may be from the batch's (relative): the runs are
+/// deterministic, so only a different machine's floating-point paths (the SIMD dispatch) may move
+/// the last digits.
+pub const RERUN_TOLERANCE: f64 = 1e-9;
+
+/// The first difference between a saved value and the same value computed again, `at` naming where:
+/// numbers within [`RERUN_TOLERANCE`] (relative to the larger), everything else equal.
+pub fn first_difference(at: &str, saved: &serde_json::Value, again: &serde_json::Value) -> Option<String> {
+    use serde_json::Value;
+    match (saved, again) {
+        (Value::Number(a), Value::Number(b)) => {
+            let (a, b) = (a.as_f64()?, b.as_f64()?);
+            let close = (a - b).abs() <= RERUN_TOLERANCE * a.abs().max(b.abs());
+            (!close).then(|| format!("{at}: saved {a}, computed again {b}"))
+        }
+        (Value::Array(a), Value::Array(b)) => {
+            if a.len() != b.len() {
+                return Some(format!("{at}: {} saved items, {} computed again", a.len(), b.len()));
+            }
+            a.iter()
+                .zip(b)
+                .enumerate()
+                .find_map(|(i, (x, y))| first_difference(&format!("{at}[{i}]"), x, y))
+        }
+        (Value::Object(a), Value::Object(b)) => {
+            if let Some(k) = a
+                .keys()
+                .chain(b.keys())
+                .find(|k| !(a.contains_key(*k) && b.contains_key(*k)))
+            {
+                return Some(format!("{at}.{k}: in one of the saved and the recomputed results only"));
+            }
+            a.iter()
+                .find_map(|(k, x)| first_difference(&format!("{at}.{k}"), x, &b[k]))
+        }
+        _ => (saved != again).then(|| format!("{at}: saved {saved}, computed again {again}")),
+    }
+}
+
 /// A batch over one output folder, in the three steps a distributed run needs apart: [`prepare`]
 /// (the folder and each job's key), [`run_job`] (one job, into its job file; any process that
 /// sees the inputs and the folder can run it) and [`assemble`] (the tables from the job files).
@@ -737,6 +841,8 @@ fn delta_rows(runs: &[Vec<(String, serde_json::Value)>], reference: &str) -> Vec
 #[derive(Debug, Clone)]
 pub struct Batch {
     manifest: Manifest,
+    /// The folder the manifest's paths are relative to, as given.
+    base: PathBuf,
     jobs: Vec<Job>,
     out_dir: PathBuf,
 }
@@ -755,6 +861,7 @@ impl Batch {
         crate::limits::batch_jobs(jobs.len() as f64, "batch")?;
         Ok(Batch {
             manifest: manifest.clone(),
+            base: base.to_path_buf(),
             jobs,
             out_dir: out_dir.to_path_buf(),
         })
@@ -788,7 +895,91 @@ impl Batch {
             .map_err(|e| Error::io(format!("{}: cannot create", runs_dir.display()), e))?;
         crate::report::output::clean_stale_temporaries(&runs_dir);
         crate::report::output::clean_stale_temporaries(&self.out_dir);
+        let working_dir = std::env::current_dir().map_err(|e| Error::io("batch: the working directory", e))?;
+        let saved = SavedBatch {
+            manifest: Manifest {
+                pairs: Vec::new(),
+                ..self.manifest.clone()
+            },
+            pairs: self.manifest.pairs.clone(),
+            base: self.base.clone(),
+            working_dir,
+            ridelab: env!("CARGO_PKG_VERSION").to_string(),
+        };
+        let text = serde_json::to_string_pretty(&saved).map_err(|e| Error::output(SAVED_BATCH, e))?;
+        crate::report::write_output(&self.out_dir.join(SAVED_BATCH), text.as_bytes())?;
         Ok(self.jobs.par_iter().map(|j| j.key(&self.manifest)).collect())
+    }
+
+    /// The batch whose results are in `out_dir` (from its [`SAVED_BATCH`]), and the working
+    /// directory it ran in: relative paths of its manifest resolve against the process's
+    /// working directory, so a caller in another one changes to it before [`rerun`](Batch::rerun).
+    pub fn reopen(out_dir: &Path) -> Result<(Self, PathBuf), Error> {
+        let path = out_dir.join(SAVED_BATCH);
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            Error::io(
+                format!(
+                    "{}: the batch's settings (a folder written by an older ridelab has none: run the batch again)",
+                    path.display()
+                ),
+                e,
+            )
+        })?;
+        let saved: SavedBatch =
+            serde_json::from_str(&text).map_err(|e| Error::data_in(path.display(), e.to_string()))?;
+        let manifest = Manifest {
+            pairs: saved.pairs,
+            ..saved.manifest
+        };
+        Ok((Batch::new(&manifest, &saved.base, out_dir)?, saved.working_dir))
+    }
+
+    /// Drives job `index` again, recording its time histories, and checks that it gives the
+    /// numbers of its job file: every ride metric and segment value within [`RERUN_TOLERANCE`].
+    /// Refuses a job that failed, has no file, or whose inputs or settings changed since (its
+    /// key differs), naming which.
+    pub fn rerun(&self, index: usize) -> Result<JobRides, Error> {
+        let job = self.jobs.get(index).ok_or_else(|| {
+            Error::InvalidRequest(format!("batch job {index}: the batch has {} jobs", self.jobs.len()))
+        })?;
+        let name = self.job_name(index);
+        let path = self.job_path(index);
+        let key = job.key(&self.manifest);
+        let saved = read_job(&path, &key).ok_or_else(|| {
+            Error::InvalidRequest(if path.is_file() {
+                format!(
+                    "{} ({name}): its road, vehicle or settings changed since the batch ran, or another ridelab \
+                     version ran it; run the batch again first",
+                    path.display()
+                )
+            } else {
+                format!("{} ({name}): no result; run the batch first", path.display())
+            })
+        })?;
+        if let Some(e) = saved.error {
+            return Err(Error::InvalidRequest(format!(
+                "{} ({name}) failed: {e}",
+                path.display()
+            )));
+        }
+        let done = ride_job(job, &self.manifest, crate::ride::Record::Series)?;
+        let (runs, segments) = job_rows(job, &self.manifest, &done)?;
+        let as_value = |rows: &Rows| {
+            serde_json::Value::Array(
+                rows.iter()
+                    .map(|r| serde_json::Value::Object(r.iter().cloned().collect()))
+                    .collect(),
+            )
+        };
+        for (what, saved_rows, again) in [("runs", &saved.runs, &runs), ("segments", &saved.segments, &segments)] {
+            if let Some(d) = first_difference(what, &as_value(saved_rows), &as_value(again)) {
+                return Err(Error::InvalidRequest(format!(
+                    "{} ({name}): driven again, the job does not give its saved numbers ({d})",
+                    path.display()
+                )));
+            }
+        }
+        Ok(done)
     }
 
     /// Whether job `index` finished before with `key` (and need not run again). A failed job is
@@ -909,4 +1100,45 @@ pub fn run_batch(
         Ok(())
     })?;
     batch.assemble(&keys, todo.len())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    #[test]
+    fn first_difference_names_the_first_value_beyond_the_tolerance() {
+        let saved = json!({"runs": [{"aw": 0.5, "name": "a"}, {"aw": 1.0, "name": "b"}]});
+        let close = json!({"runs": [{"aw": 0.5 * (1.0 + 0.5e-9), "name": "a"}, {"aw": 1.0, "name": "b"}]});
+        assert_eq!(first_difference("doc", &saved, &close), None);
+        let far = json!({"runs": [{"aw": 0.5, "name": "a"}, {"aw": 1.0 + 2e-9, "name": "b"}]});
+        let d = first_difference("doc", &saved, &far).unwrap();
+        assert!(
+            d.starts_with("doc.runs[1].aw: saved 1, computed again 1.000000002"),
+            "{d}"
+        );
+        let renamed = json!({"runs": [{"aw": 0.5, "name": "a"}, {"aw": 1.0, "name": "c"}]});
+        assert!(
+            first_difference("doc", &saved, &renamed)
+                .unwrap()
+                .starts_with("doc.runs[1].name")
+        );
+        let shorter = json!({"runs": [{"aw": 0.5, "name": "a"}]});
+        assert!(
+            first_difference("doc", &saved, &shorter)
+                .unwrap()
+                .contains("2 saved items, 1 computed again")
+        );
+        let extra = json!({"runs": [{"aw": 0.5, "name": "a", "x": 1}, {"aw": 1.0, "name": "b"}]});
+        assert!(
+            first_difference("doc", &saved, &extra)
+                .unwrap()
+                .starts_with("doc.runs[0].x: in one of")
+        );
+        // A zero is equal to zero only; null (a NaN cell) to null only.
+        assert_eq!(first_difference("z", &json!(0.0), &json!(0.0)), None);
+        assert!(first_difference("z", &json!(0.0), &json!(1e-300)).is_some());
+        assert!(first_difference("n", &json!(null), &json!(0.0)).is_some());
+    }
 }
