@@ -3,7 +3,8 @@
 # script errors, every static figure renders (non-zero size, with drawn lines), every interactive
 # chart along the road draws every series in a colour of its own with the legend off the data,
 # zooming one chart zooms the others (the page's #selftest), it asks for nothing over the
-# network, and a screenshot is kept as an artefact.
+# network, and a screenshot of the page and one of each figure are kept as artefacts (the figures'
+# pixels are checked by crates/ridelab-cli/tests/cli/browser.rs).
 #
 #   tests/browser/report.sh RIDELAB_BINARY OUT_DIR
 #
@@ -133,5 +134,30 @@ if [ "$batch_charts" -lt 4 ] || [ "$bdrawn" != "data-charts-drawn=\"$batch_chart
     echo "report.sh: batch report: expected $batch_charts charts drawn, hygiene ok, no errors; got $bdrawn $bhygiene $berrors" >&2
     exit 1
 fi
+# A screenshot per figure (each static figure and each interactive chart of both pages, shown
+# alone by the page's #figure=K), with the page's account of where each one's plotting areas,
+# legends and series lie (#figures); tests/cli/browser.rs checks the pixels. The window is the
+# same for both, and wide enough for the charts' full width.
+figures="$out/figures"
+rm -rf "$figures"
+mkdir -p "$figures"
+window=(--window-size=1100,1600 --hide-scrollbars --force-device-scale-factor=1)
+shoot() {
+    local page_url=$1 name=$2 n k
+    timeout 120 chromium "${flags[@]}" "${window[@]}" --virtual-time-budget=10000 --dump-dom "$page_url#figures" \
+        >"$figures/$name.dom.html" 2>>"$out/chromium.log"
+    grep -o 'data-figures="[^"]*"' "$figures/$name.dom.html" | head -1 | sed -e 's/^data-figures="//' -e 's/"$//' \
+        -e 's/&quot;/"/g' -e 's/&amp;/\&/g' >"$figures/$name.json"
+    n=$(grep -o '"kind"' "$figures/$name.json" | wc -l)
+    [ "$n" -ge 1 ] || { echo "report.sh: the $name page gave no figure geometry (#figures)" >&2; exit 1; }
+    for ((k = 0; k < n; k++)); do
+        timeout 120 chromium "${flags[@]}" "${window[@]}" --virtual-time-budget=10000 \
+            --screenshot="$figures/$name-$k.png" "$page_url#figure=$k" >>"$out/chromium.log" 2>&1
+        [ -s "$figures/$name-$k.png" ] || { echo "report.sh: no screenshot of $name figure $k" >&2; exit 1; }
+    done
+    echo "$n"
+}
+ride_figures=$(shoot "$url" ride)
+batch_figures=$(shoot "$burl" batch)
 size=$(wc -c <"$report")
-echo "report.sh: $expected of $expected static plots rendered, $charts of $charts interactive charts drawn and linked, no errors; $size bytes; the batch report's $batch_charts charts drawn; screenshot $out/report.png"
+echo "report.sh: $expected of $expected static plots rendered, $charts of $charts interactive charts drawn and linked, no errors; $size bytes; the batch report's $batch_charts charts drawn; screenshot $out/report.png; $ride_figures + $batch_figures figure screenshots in $figures"

@@ -715,7 +715,7 @@ pub fn batch_report(b: &BatchResults, links_to: &str, pages: &[RidePage]) -> Res
     let runs_head: Vec<&str> = runs.columns.iter().map(String::as_str).collect();
     html += &super::html::section("runs", &runs_head, &runs.rows);
     html += &super::interactive::runtime();
-    html += super::html::page_checks();
+    html += &super::html::page_checks();
     html += "</body></html>\n";
     Ok(html)
 }

@@ -60,12 +60,10 @@ details.table button{margin:0.3em 0;font-size:0.8em}p.key{font-size:0.85em;color
 div.chart{margin:0.4em 0 1.2em}section.verdict{border:1px solid #bbb;background:#fafafa;padding:0.2em 1em 0.6em;margin:1em 0}\
 table.verdict td{text-align:center}table.verdict td:first-child{text-align:left}span.label{font-style:italic;color:#444}</style>";
 
-/// The page's own checks for the browser test: every script error counted on
-/// `<body data-errors>`, the static figures that rendered (non-zero size, with lines) on
-/// `data-plots-rendered`.
-pub(crate) fn page_checks() -> &'static str {
-    "\n<script>\nwindow.addEventListener('error',function(){var b=document.body;b.dataset.errors=String(Number(b.dataset.errors)+1);});\n\
-window.addEventListener('load',function(){var n=0;document.querySelectorAll('figure.plot svg').forEach(function(s){var r=s.getBoundingClientRect();if(r.width>0&&r.height>0&&s.querySelector('polyline,path,line')){n++;}});document.body.dataset.plotsRendered=String(n);document.body.dataset.plotsExpected=String(document.querySelectorAll('figure.plot:not(.interactive)').length);});\n</script>\n"
+/// The page's own checks for the browser test (`report/page.js`): script errors, the static
+/// figures that rendered, and each figure alone for its screenshot.
+pub(crate) fn page_checks() -> String {
+    format!("\n<script>\n{}</script>\n", include_str!("page.js"))
 }
 
 /// The runs' distinct speeds and contact models, in order of appearance.
@@ -877,7 +875,7 @@ weighting, VDV, MTVV τ = 1 s, Annex C labels); tyre forces about the static loa
         }
     }
     html += &super::interactive::runtime();
-    html += page_checks();
+    html += &page_checks();
     html += "</body></html>\n";
     html
 }

@@ -45,7 +45,15 @@
     var series = [{ label: xname, value: function (u, v) {
       return v == null ? "–" : spec.xunit === "m" ? v.toFixed(2) + " m" : reading(v, spec.xunit);
     } }];
+    // Markers (charts of points): a filled dot for the first dash pattern (contact model), then
+    // rings ever wider, so that a point of one model on top of another's leaves both visible.
+    var patterns = [];
     spec.series.forEach(function (s) {
+      var p = JSON.stringify(s.dash || []);
+      if (patterns.indexOf(p) < 0) patterns.push(p);
+    });
+    spec.series.forEach(function (s) {
+      var ring = patterns.indexOf(JSON.stringify(s.dash || []));
       data.push(decode(s.data));
       series.push({
         label: s.label,
@@ -53,7 +61,9 @@
         dash: s.dash,
         width: 1.5,
         spanGaps: true,
-        points: spec.points ? { show: true, size: 5, width: 1, stroke: s.colour, fill: s.colour } : { show: false },
+        points: spec.points
+          ? { show: true, size: 5 + 5 * ring, width: ring ? 1.5 : 1, stroke: s.colour, fill: ring ? "rgba(0,0,0,0)" : s.colour }
+          : { show: false },
         paths: spec.stepped ? uPlot.paths.stepped({ align: 1 }) : spec.points ? function () { return null; } : undefined,
         value: function (u, v) { return reading(v, spec.unit); }
       });

@@ -282,17 +282,55 @@ pub fn svg(panels: &[Panel], width_px: u32, panel_height_px: u32) -> Result<Stri
     let mut out = String::new();
     let fail = |e: String| Error::output("plot", e);
     let mut strokes = Vec::new();
+    let mut layouts = Vec::new();
     {
         let root = SVGBackend::with_string(&mut out, (width_px, panel_height_px * panels.len().max(1) as u32))
             .into_drawing_area();
         root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
         let areas = root.split_evenly((panels.len().max(1), 1));
         for (panel, area) in panels.iter().zip(areas) {
-            draw_panel(panel, &area, &mut strokes).map_err(fail)?;
+            layouts.push(draw_panel(panel, &area, &mut strokes).map_err(fail)?);
         }
         root.present().map_err(|e| fail(e.to_string()))?;
     }
-    Ok(restyle(&out, &strokes))
+    Ok(with_layout(&restyle(&out, &strokes), &layouts))
+}
+
+/// Where a panel drew, in the SVG's pixels: its plotting area and legend (left, top, right,
+/// bottom) and the colours of the data series it drew.
+struct PanelLayout {
+    plot: (i32, i32, i32, i32),
+    legend: Option<(i32, i32, i32, i32)>,
+    colours: Vec<(u8, u8, u8)>,
+}
+
+/// The panels' layout as attributes of the root `<svg>` element (`data-plot-areas`,
+/// `data-legend-areas`: `l,t,r,b;…`; `data-series-colours`: `r,g,b;…`), which the report page
+/// reads for the browser test's pixel checks of each figure's screenshot (`report/page.js`).
+fn with_layout(svg: &str, layouts: &[PanelLayout]) -> String {
+    let rects = |r: &mut dyn Iterator<Item = (i32, i32, i32, i32)>| {
+        r.map(|(a, b, c, d)| format!("{a},{b},{c},{d}"))
+            .collect::<Vec<_>>()
+            .join(";")
+    };
+    let plots = rects(&mut layouts.iter().map(|l| l.plot));
+    let legends = rects(&mut layouts.iter().filter_map(|l| l.legend));
+    let mut colours: Vec<(u8, u8, u8)> = Vec::new();
+    for c in layouts.iter().flat_map(|l| &l.colours) {
+        if !colours.contains(c) {
+            colours.push(*c);
+        }
+    }
+    let colours = colours
+        .iter()
+        .map(|(r, g, b)| format!("{r},{g},{b}"))
+        .collect::<Vec<_>>()
+        .join(";");
+    svg.replacen(
+        "<svg ",
+        &format!("<svg data-plot-areas=\"{plots}\" data-legend-areas=\"{legends}\" data-series-colours=\"{colours}\" "),
+        1,
+    )
 }
 
 /// Each drawn line is first given a placeholder colour of its own (`#0102xx`, `#0103xx`, …,
@@ -745,7 +783,11 @@ fn draw_marker<CT: CoordTranslate>(
     .map_err(|e| e.to_string())
 }
 
-fn draw_panel(p: &Panel, area: &DrawingArea<SVGBackend, Shift>, strokes: &mut Vec<LineStyle>) -> Result<(), String> {
+fn draw_panel(
+    p: &Panel,
+    area: &DrawingArea<SVGBackend, Shift>,
+    strokes: &mut Vec<LineStyle>,
+) -> Result<PanelLayout, String> {
     let err = |e: DrawingAreaErrorKind<_>| e.to_string();
     let (w, _) = area.dim_in_pixel();
     let w = w as i32;
@@ -791,15 +833,26 @@ fn draw_panel(p: &Panel, area: &DrawingArea<SVGBackend, Shift>, strokes: &mut Ve
     let d = bounds(&data);
     let r = bounds(&refs);
     let has_data = d.0.is_finite();
-    let (x_lo, x_hi) = if has_data { (d.0, d.1) } else { (r.0, r.1) };
     let (mut y_lo, mut y_hi) = if has_data { (d.2, d.3) } else { (r.2, r.3) };
     if has_data && r.2.is_finite() && p.log_y {
         // References widen a log axis by at most a decade above the data.
         y_hi = y_hi.max(r.3.min(d.3 + 1.0));
         y_lo = y_lo.min(r.2);
     }
-    let (x0, x1) = axis_range(x_lo, x_hi, p.log_x, false);
     let (y0, y1) = axis_range(y_lo, y_hi, p.log_y, true);
+    // On a log axis, points below its bottom (the decades it leaves out: the numerical floor of
+    // a PSD above a band-limited road's highest frequency) are off the scale: gaps, not lines
+    // dropping to the axis, and outside the x range.
+    let data: Vec<Vec<Option<(f64, f64)>>> = if p.log_y && has_data {
+        data.into_iter()
+            .map(|line| line.into_iter().map(|pt| pt.filter(|&(_, y)| y >= y0)).collect())
+            .collect()
+    } else {
+        data
+    };
+    let d = bounds(&data);
+    let (x_lo, x_hi) = if d.0.is_finite() { (d.0, d.1) } else { (r.0, r.1) };
+    let (x0, x1) = axis_range(x_lo, x_hi, p.log_x, false);
 
     // Layout: title; plot with its y labels on the left and x labels below; legend column on
     // the right.
@@ -985,28 +1038,41 @@ fn draw_panel(p: &Panel, area: &DrawingArea<SVGBackend, Shift>, strokes: &mut Ve
 
     // Data.
     let mut legend: Vec<(RGBColor, bool)> = Vec::new();
+    let mut drawn_colours = Vec::new();
     for (i, line) in data.iter().enumerate() {
         let colour = next_stroke(strokes, styles[i]);
         let valid = line.iter().flatten().count();
         let markers = valid <= MARKER_POINTS;
         let width = if valid <= 400 { 2 } else { 1 };
+        let mut drew = false;
         for run in visible_runs(line, rect) {
             if run.len() >= 2 {
                 chart
                     .plotting_area()
                     .draw(&PathElement::new(run, colour.stroke_width(width)))
                     .map_err(err)?;
+                drew = true;
             }
         }
         if markers {
             for pt in line.iter().flatten() {
                 if pt.0 >= x0 && pt.0 <= x1 && pt.1 >= y0 && pt.1 <= y1 {
                     draw_marker(chart.plotting_area(), *pt, styles[i].dash, colour)?;
+                    drew = true;
                 }
             }
         }
+        if drew {
+            drawn_colours.push(styles[i].colour);
+        }
         legend.push((colour, markers));
     }
+    let (px, py) = chart.plotting_area().get_pixel_range();
+    let mut layout = PanelLayout {
+        plot: (px.start, py.start, px.end, py.end),
+        legend: None,
+        colours: drawn_colours,
+    };
     if !has_data {
         chart
             .plotting_area()
@@ -1055,6 +1121,9 @@ fn draw_panel(p: &Panel, area: &DrawingArea<SVGBackend, Shift>, strokes: &mut Ve
                 ))
                 .map_err(err)?;
         }
+        let rows = (shown + usize::from(shown < labelled.len())) as i32;
+        let (lx, ly) = legend_area.get_base_pixel();
+        layout.legend = Some((lx, ly + top, lx + legend_w, ly + top + rows * row));
     }
-    Ok(())
+    Ok(layout)
 }
