@@ -38,9 +38,11 @@ seed = 3
     let summary = &html[html.find("<h3>Summary</h3>").unwrap()..html.find("</section>").unwrap()];
     assert_eq!(summary.matches("<td>driver_seat_acceleration</td>").count(), 4);
     assert!(summary.contains("mean Δ a_w, driver_seat_acceleration [%]"));
-    // Charts: a distribution and a_w against MRI per seat, Δ a_w and Δ σ_F against MRI.
-    assert_eq!(html.matches("<div class=\"chart\" data-chart=").count(), 6);
+    // Charts: a distribution and a_w against MRI per seat, a distribution of σ_F per tyre, Δ a_w
+    // and Δ σ_F against MRI.
+    assert_eq!(html.matches("<div class=\"chart\" data-chart=").count(), 8);
     assert!(html.contains("distribution of a_w over the roads") && html.contains("against the road's MRI"));
+    assert!(html.contains("tyre front: distribution of the dynamic force σ_F over the roads"));
     // The worst roads: six at 90 km/h with point contact, each linked to its job file and to
     // its ride page, the job driven again.
     let worst = &html[html.find("<h3>The worst roads</h3>").unwrap()..];

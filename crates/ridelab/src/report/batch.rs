@@ -5,8 +5,8 @@
 //! What it shows, for each vehicle: a summary first — per seat and run kind (speed × contact
 //! model) the median, 95th percentile and largest a_w over the roads with the ISO 2631-1 Annex C
 //! reaction of the median, and the mean contact-model Δ of a_w and of each tyre's dynamic force
-//! σ; then interactive charts (`report/interactive.rs`): the distribution of each seat's a_w per
-//! run kind, each seat's a_w against the road's MRI, and the Δ of the enveloping contact models
+//! σ; then interactive charts (`report/interactive.rs`): the distribution of each seat's a_w and
+//! of each tyre's dynamic force σ_F per run kind, each seat's a_w against the road's MRI, and the Δ of the enveloping contact models
 //! against MRI (the charts against MRI zoom together); then the worst roads (largest a_w of the
 //! first seat at the highest speed with the reference contact model), each with its job file;
 //! then the tables, collapsed, each saved as CSV from the page.
@@ -493,10 +493,28 @@ pub fn batch_report(b: &BatchResults, links_to: &str, pages: &[RidePage]) -> Res
             }
         }
         html += "</section>\n";
-        // Charts: the distribution of each seat's a_w, a_w against MRI, Δ against MRI.
+        // Charts: the distribution of each seat's a_w and of each tyre's dynamic force σ, a_w
+        // against MRI, Δ against MRI.
         let mut charts = Vec::new();
-        for seat in &seats {
-            let c = col(&format!("{seat}.aw_m_s2"));
+        let tyres: Vec<String> = runs
+            .columns
+            .iter()
+            .filter_map(|c| c.strip_suffix(&format!(".{}", crate::study::metrics::DYNAMIC_FORCE_STD_N)))
+            .map(str::to_string)
+            .collect();
+        let distributions = seats
+            .iter()
+            .map(|seat| (format!("{seat}.aw_m_s2"), format!("{seat}: distribution of a_w"), "a_w", "m/s²"))
+            .chain(tyres.iter().map(|tyre| {
+                (
+                    format!("{tyre}.{}", crate::study::metrics::DYNAMIC_FORCE_STD_N),
+                    format!("tyre {tyre}: distribution of the dynamic force σ_F"),
+                    "σ_F",
+                    "N",
+                )
+            }));
+        for (column, title, quantity, unit) in distributions {
+            let c = col(&column);
             let all: Vec<f64> = rows
                 .iter()
                 .map(|&i| runs.number(i, c))
@@ -511,7 +529,7 @@ pub fn batch_report(b: &BatchResults, links_to: &str, pages: &[RidePage]) -> Res
             // Bins: Freedman–Diaconis would need the spread of each kind; 30 equal bins over the
             // whole range keep the kinds comparable.
             let n_bins = 30usize;
-            let width = ((hi - lo) / n_bins as f64).max(1e-9);
+            let width = ((hi - lo) / n_bins as f64).max(1e-9 * hi.abs().max(1.0));
             let bounds: Vec<f64> = (0..=n_bins).map(|i| lo + i as f64 * width).collect();
             let series = kinds
                 .iter()
@@ -532,10 +550,10 @@ pub fn batch_report(b: &BatchResults, links_to: &str, pages: &[RidePage]) -> Res
                 })
                 .collect();
             charts.push(Chart {
-                title: format!("{seat}: distribution of a_w over the roads"),
+                title: format!("{title} over the roads"),
                 x: Abscissa {
-                    label: "a_w [m/s²]".into(),
-                    unit: "m/s²".into(),
+                    label: format!("{quantity} [{unit}]"),
+                    unit: unit.into(),
                     link: None,
                 },
                 y_label: "roads".into(),
