@@ -97,12 +97,19 @@ if [ "$drawn" != "data-charts-drawn=\"$charts\"" ] || [ "$hygiene" != 'data-hygi
     grep -o 'data-series-drawn="[^"]*"' "$out/report.dom.html" >&2 || true
     exit 1
 fi
-# Linked along the road: zooming the first chart (the page's #selftest) sets the same range on all.
+# Linked along the road: zooming the first chart (the page's #selftest) sets the same range on all,
+# and panning it (shift + drag) and zooming it with the wheel (synthetic events) move them all.
 timeout 120 chromium "${flags[@]}" --virtual-time-budget=10000 --dump-dom "$url#selftest" >"$out/selftest.dom.html" \
     2>>"$out/chromium.log"
 linked=$(grep -o 'data-linked="[^"]*"' "$out/selftest.dom.html" | head -1)
 if [ "$linked" != 'data-linked="ok"' ]; then
     echo "report.sh: zooming one chart did not zoom the others: $linked" >&2
+    exit 1
+fi
+panned=$(grep -o 'data-panned="[^"]*"' "$out/selftest.dom.html" | head -1)
+wheeled=$(grep -o 'data-wheeled="[^"]*"' "$out/selftest.dom.html" | head -1)
+if [ "$panned" != 'data-panned="ok"' ] || [ "$wheeled" != 'data-wheeled="ok"' ]; then
+    echo "report.sh: panning one chart (shift + drag) or zooming it with the wheel did not move it and the others: $panned $wheeled" >&2
     exit 1
 fi
 timeout 120 chromium "${flags[@]}" --hide-scrollbars --window-size=1100,5000 --screenshot="$out/report.png" "$url" \

@@ -504,7 +504,14 @@ pub fn batch_report(b: &BatchResults, links_to: &str, pages: &[RidePage]) -> Res
             .collect();
         let distributions = seats
             .iter()
-            .map(|seat| (format!("{seat}.aw_m_s2"), format!("{seat}: distribution of a_w"), "a_w", "m/s²"))
+            .map(|seat| {
+                (
+                    format!("{seat}.aw_m_s2"),
+                    format!("{seat}: distribution of a_w"),
+                    "a_w",
+                    "m/s²",
+                )
+            })
             .chain(tyres.iter().map(|tyre| {
                 (
                     format!("{tyre}.{}", crate::study::metrics::DYNAMIC_FORCE_STD_N),
@@ -668,7 +675,7 @@ pub fn batch_report(b: &BatchResults, links_to: &str, pages: &[RidePage]) -> Res
         }
         html += "<h3>Figures</h3>\n<figure class=\"plot interactive\"><figcaption>Distributions and the road's \
                  roughness</figcaption>\n<p class=\"key\">Colour: speed; shade and line: contact model. Drag across \
-                 a chart to zoom (the charts against MRI follow each other), double-click to zoom out; hover to \
+                 a chart to zoom (the charts against MRI follow each other), the wheel zooms, shift + drag pans, double-click zooms out; hover to \
                  read the values; click a legend entry to hide or show its series.</p>\n";
         for chart in &charts {
             html += &chart_html(chart_id, chart);

@@ -420,7 +420,7 @@ fn style_key(runs: &[Ride]) -> Option<String> {
         .collect();
     Some(format!(
         "Colour: speed ({}); line: contact model ({}). Drag across a chart to zoom (all charts along the \
-         road follow), double-click to zoom out; hover to read the values; click a legend entry to hide or show \
+         road follow), the wheel zooms, shift + drag pans, double-click zooms out; hover to read the values; click a legend entry to hide or show \
          its series.",
         colours.join(", "),
         dashes.join(", ")

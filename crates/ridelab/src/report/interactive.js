@@ -4,7 +4,8 @@
 // the browser test checks: data-charts-drawn (charts whose every series drew pixels of its
 // colour), data-hygiene ("ok" or what failed) and, with the address ending in #selftest,
 // data-linked ("ok" when zooming the first chart along the road set the same range on every
-// other one).
+// other one), data-panned and data-wheeled ("ok" when panning the first chart, then zooming it
+// with the wheel, moved every other one's range with it).
 (function () {
   "use strict";
   var charts = [];
@@ -97,7 +98,49 @@
     };
     var chart = new uPlot(opts, data, host);
     chart.ridelabSpec = spec;
+    chart.ridelabFull = [Math.min.apply(null, x), Math.max.apply(null, x)];
+    panAndWheel(chart);
     charts.push(chart);
+  }
+
+  // Pan (shift + drag, or drag with the middle button) and zoom about the cursor (the wheel),
+  // within the data's range; a linked chart's others follow through the setScale hook.
+  function panAndWheel(u) {
+    var over = u.over;
+    function clampTo(lo, hi) {
+      var full = u.ridelabFull, span = hi - lo;
+      if (span >= full[1] - full[0]) return full;
+      if (lo < full[0]) return [full[0], full[0] + span];
+      if (hi > full[1]) return [full[1] - span, full[1]];
+      return [lo, hi];
+    }
+    over.addEventListener("mousedown", function (e) {
+      if (!(e.shiftKey || e.button === 1)) return;
+      // Not uPlot's own drag (the zoom selection).
+      e.preventDefault();
+      e.stopImmediatePropagation();
+      var x0 = e.clientX, lo = u.scales.x.min, hi = u.scales.x.max;
+      var perPx = (hi - lo) / over.getBoundingClientRect().width;
+      function move(m) {
+        var r = clampTo(lo - (m.clientX - x0) * perPx, hi - (m.clientX - x0) * perPx);
+        u.setScale("x", { min: r[0], max: r[1] });
+      }
+      function up() {
+        document.removeEventListener("mousemove", move);
+        document.removeEventListener("mouseup", up);
+      }
+      document.addEventListener("mousemove", move);
+      document.addEventListener("mouseup", up);
+    }, true);
+    over.addEventListener("wheel", function (e) {
+      e.preventDefault();
+      var rect = over.getBoundingClientRect();
+      var lo = u.scales.x.min, hi = u.scales.x.max;
+      var at = lo + (hi - lo) * (e.clientX - rect.left) / rect.width;
+      var f = e.deltaY < 0 ? 0.8 : 1.25;
+      var r = clampTo(at - (at - lo) * f, at + (hi - at) * f);
+      u.setScale("x", { min: r[0], max: r[1] });
+    }, { passive: false });
   }
 
   // Pixels of the canvas within 40 (summed over red, green, blue) of each data series' colour.
@@ -144,11 +187,34 @@
       // uPlot commits a new scale with its next redraw.
       setTimeout(function () {
         var tol = 1e-9 * Math.max(1, Math.abs(hi));
-        var followed = road.filter(function (c) {
-          return Math.abs(c.scales.x.min - m0) <= tol && Math.abs(c.scales.x.max - m1) <= tol;
-        }).length;
+        var at = function (a, b) {
+          return road.filter(function (c) {
+            return Math.abs(c.scales.x.min - a) <= tol && Math.abs(c.scales.x.max - b) <= tol;
+          }).length;
+        };
+        var followed = at(m0, m1);
         document.body.dataset.linked = followed === road.length ? "ok" : "followed " + followed + " of " + road.length;
         document.body.dataset.linkedRange = m0.toFixed(3) + "," + m1.toFixed(3);
+        // Pan: shift + drag the first chart 100 px to the left moves every chart's range right
+        // by 100 px of the first's scale.
+        var rect = first.over.getBoundingClientRect();
+        var y = rect.top + rect.height / 2, x = rect.left + rect.width / 2;
+        var shift = 100 * (m1 - m0) / rect.width;
+        first.over.dispatchEvent(new MouseEvent("mousedown", { clientX: x, clientY: y, shiftKey: true, bubbles: true }));
+        document.dispatchEvent(new MouseEvent("mousemove", { clientX: x - 100, clientY: y, shiftKey: true, bubbles: true }));
+        document.dispatchEvent(new MouseEvent("mouseup", { clientX: x - 100, clientY: y, bubbles: true }));
+        setTimeout(function () {
+          var p0 = m0 + shift, p1 = m1 + shift;
+          var panned = at(p0, p1);
+          document.body.dataset.panned = panned === road.length ? "ok" : "followed " + panned + " of " + road.length;
+          // The wheel, one step up at the middle: the range shrinks to 0.8 of itself about it.
+          first.over.dispatchEvent(new WheelEvent("wheel", { clientX: x, clientY: y, deltaY: -100, bubbles: true, cancelable: true }));
+          setTimeout(function () {
+            var mid = (p0 + p1) / 2;
+            var wheeled = at(mid - 0.4 * (p1 - p0), mid + 0.4 * (p1 - p0));
+            document.body.dataset.wheeled = wheeled === road.length ? "ok" : "followed " + wheeled + " of " + road.length;
+          }, 50);
+        }, 50);
       }, 50);
     }
   }
