@@ -33,6 +33,13 @@ pub trait InputSource {
 pub trait OutputSink {
     /// Called once per step, in order, with all outputs of step `k`.
     fn record(&mut self, k: usize, y: &[f64]);
+
+    /// Whether the sink refused the last step's outputs and wants no more: read by
+    /// [`Recursion::run_until`] after each step (never by [`Recursion::run`]).
+    #[inline(always)]
+    fn finished(&self) -> bool {
+        false
+    }
 }
 
 /// Per-wheel elevation sequences held in memory (`elevations_m[wheel][step]`).
@@ -189,6 +196,10 @@ struct ModalRecursion {
     /// `V⁻¹` rows of the kept modes, to start from an equilibrium state (row-major, nm × ns).
     vinv_re: Vec<f64>,
     vinv_im: Vec<f64>,
+    /// `V` of the kept modes, conjugate pairs folded in (×2), to give back the physical state
+    /// (row-major, ns × nm).
+    v_re: Vec<f64>,
+    v_im: Vec<f64>,
 }
 
 const LANES: usize = 4;
@@ -291,7 +302,8 @@ impl Recursion {
     pub fn heap_bytes(&self) -> usize {
         let m = self.modal.as_ref().map_or(0, |m| {
             [
-                &m.mu_re, &m.mu_im, &m.b_re, &m.b_im, &m.c_re, &m.c_im, &m.d0, &m.d1, &m.vinv_re, &m.vinv_im,
+                &m.mu_re, &m.mu_im, &m.b_re, &m.b_im, &m.c_re, &m.c_im, &m.d0, &m.d1, &m.vinv_re, &m.vinv_im, &m.v_re,
+                &m.v_im,
             ]
             .iter()
             .map(|v| v.len())
@@ -319,9 +331,30 @@ impl Recursion {
     /// Runs the recursion from equilibrium on the first sample's road heights, feeding every
     /// step's outputs to `sink`.
     pub fn run<I: InputSource + ?Sized, S: OutputSink + ?Sized>(&self, input: &mut I, sink: &mut S) {
+        self.run_impl::<false, I, S>(input, sink);
+    }
+
+    /// [`Self::run`] until the sink is [`finished`](OutputSink::finished) after a step: returns
+    /// `None` when it never was, else the number `k` of steps it accepted (every step before the
+    /// one it refused) and the physical state `s` of step `k − 1` (of step 0 when it refused the
+    /// first), from which another solver can go on. Costs a copy of the state per step over
+    /// [`Self::run`].
+    pub fn run_until<I: InputSource + ?Sized, S: OutputSink + ?Sized>(
+        &self,
+        input: &mut I,
+        sink: &mut S,
+    ) -> Option<(usize, DVector<f64>)> {
+        self.run_impl::<true, I, S>(input, sink)
+    }
+
+    fn run_impl<const STOP: bool, I: InputSource + ?Sized, S: OutputSink + ?Sized>(
+        &self,
+        input: &mut I,
+        sink: &mut S,
+    ) -> Option<(usize, DVector<f64>)> {
         let n = input.n_steps();
         if n == 0 {
-            return;
+            return None;
         }
         let mut io = StepIo::new(self.nu, self.ny);
         input.fill(0, &mut io.u);
@@ -332,6 +365,8 @@ impl Recursion {
         let mut s0 = DVector::zeros(self.ns);
         s0.rows_mut(0, n_dof).copy_from(&(&self.static_gain * &uv));
         let s_tilde = s0 - &self.gamma1 * &uv;
+        // The physical state of `s̃` on the road heights `u`.
+        let physical = |s_tilde: DVector<f64>, u: &[f64]| s_tilde + &self.gamma1 * DVector::from_column_slice(u);
         match &self.modal {
             Some(m) => {
                 let nm = m.nm;
@@ -350,27 +385,43 @@ impl Recursion {
                 }
                 // One loop per padded output count, so the accumulators of `output` live in
                 // registers; each compiled for AVX2 as well and chosen at run time (`modal_steps`).
-                match m.nyp {
-                    4 => self.modal_steps::<4, I, S>(m, z, io, n, input, sink),
-                    8 => self.modal_steps::<8, I, S>(m, z, io, n, input, sink),
-                    12 => self.modal_steps::<12, I, S>(m, z, io, n, input, sink),
-                    16 => self.modal_steps::<16, I, S>(m, z, io, n, input, sink),
-                    _ => self.modal_steps::<0, I, S>(m, z, io, n, input, sink),
-                }
+                let stopped = match m.nyp {
+                    4 => self.modal_steps::<4, STOP, I, S>(m, z, io, n, input, sink),
+                    8 => self.modal_steps::<8, STOP, I, S>(m, z, io, n, input, sink),
+                    12 => self.modal_steps::<12, STOP, I, S>(m, z, io, n, input, sink),
+                    16 => self.modal_steps::<16, STOP, I, S>(m, z, io, n, input, sink),
+                    _ => self.modal_steps::<0, STOP, I, S>(m, z, io, n, input, sink),
+                };
+                stopped.map(|(k, z, u)| {
+                    let s_tilde = DVector::from_fn(self.ns, |i, _| {
+                        (0..nm)
+                            .map(|j| m.v_re[i * nm + j] * z.re[j] - m.v_im[i * nm + j] * z.im[j])
+                            .sum()
+                    });
+                    (k, physical(s_tilde, &u))
+                })
             }
             None => {
                 let d = &self.dense;
                 let mut s: Vec<f64> = s_tilde.iter().copied().collect();
                 let mut s_new = vec![0.0; self.ns];
+                let mut s_prev = s.clone();
                 for k in 0..n {
                     self.prepare_step(k, n, input, &mut io);
                     for (o, yo) in io.y.iter_mut().enumerate() {
                         *yo += dot(&d.c[o * d.ns..(o + 1) * d.ns], &s);
                     }
                     sink.record(k, &io.y);
+                    if STOP && sink.finished() {
+                        let (state, u) = if k == 0 { (&s, &io.u) } else { (&s_prev, &io.u_prev) };
+                        return Some((k, physical(DVector::from_column_slice(state), u)));
+                    }
                     for (i, sn) in s_new.iter_mut().enumerate() {
                         *sn = dot(&d.phi[i * d.ns..(i + 1) * d.ns], &s)
                             + dot(&d.b[i * self.nu..(i + 1) * self.nu], &io.u);
+                    }
+                    if STOP {
+                        s_prev.copy_from_slice(&s);
                     }
                     std::mem::swap(&mut s, &mut s_new);
                     if k % FLUSH_EVERY == 0 {
@@ -378,6 +429,7 @@ impl Recursion {
                     }
                     io.shift();
                 }
+                None
             }
         }
     }
@@ -386,7 +438,8 @@ impl Recursion {
     /// x86-64-v3 (AVX2) besides the baseline and runs the one the processor has: the same
     /// operations in the same order (Rust never fuses a multiply and an add on its own), so both
     /// give the same bits, the wider one about 1.5× sooner.
-    fn modal_steps<const P: usize, I: InputSource + ?Sized, S: OutputSink + ?Sized>(
+    #[allow(clippy::type_complexity)]
+    fn modal_steps<const P: usize, const STOP: bool, I: InputSource + ?Sized, S: OutputSink + ?Sized>(
         &self,
         m: &ModalRecursion,
         z: ModalState,
@@ -394,8 +447,8 @@ impl Recursion {
         n: usize,
         input: &mut I,
         sink: &mut S,
-    ) {
-        pulp::Arch::new().dispatch(ModalLoop::<P, I, S> {
+    ) -> Option<(usize, ModalState, Vec<f64>)> {
+        pulp::Arch::new().dispatch(ModalLoop::<P, STOP, I, S> {
             rec: self,
             m,
             z,
@@ -403,7 +456,7 @@ impl Recursion {
             n,
             input,
             sink,
-        });
+        })
     }
 
     /// Reads the next step's road heights and computes the direct part of step `k`'s outputs.
@@ -474,7 +527,7 @@ impl StepIo {
 
 /// The modal loop as a `pulp` operation, so its body is compiled inside each instruction set's
 /// function ([`Recursion::modal_steps`]).
-struct ModalLoop<'a, const P: usize, I: ?Sized, S: ?Sized> {
+struct ModalLoop<'a, const P: usize, const STOP: bool, I: ?Sized, S: ?Sized> {
     rec: &'a Recursion,
     m: &'a ModalRecursion,
     z: ModalState,
@@ -484,11 +537,15 @@ struct ModalLoop<'a, const P: usize, I: ?Sized, S: ?Sized> {
     sink: &'a mut S,
 }
 
-impl<const P: usize, I: InputSource + ?Sized, S: OutputSink + ?Sized> pulp::WithSimd for ModalLoop<'_, P, I, S> {
-    type Output = ();
+impl<const P: usize, const STOP: bool, I: InputSource + ?Sized, S: OutputSink + ?Sized> pulp::WithSimd
+    for ModalLoop<'_, P, STOP, I, S>
+{
+    /// With `STOP`, where the sink finished: the steps it accepted, the modal state of the last
+    /// one (of the first when it accepted none) and that step's road heights.
+    type Output = Option<(usize, ModalState, Vec<f64>)>;
 
     #[inline(always)]
-    fn with_simd<Simd: pulp::Simd>(self, _simd: Simd) {
+    fn with_simd<Simd: pulp::Simd>(self, _simd: Simd) -> Self::Output {
         let ModalLoop {
             rec,
             m,
@@ -499,6 +556,17 @@ impl<const P: usize, I: InputSource + ?Sized, S: OutputSink + ?Sized> pulp::With
             sink,
         } = self;
         let mut y = [0.0; P];
+        let mut z_prev = if STOP {
+            ModalState {
+                re: z.re.clone(),
+                im: z.im.clone(),
+            }
+        } else {
+            ModalState {
+                re: Vec::new(),
+                im: Vec::new(),
+            }
+        };
         for k in 0..n {
             if P == 0 {
                 rec.prepare_step(k, n, input, &mut io);
@@ -510,6 +578,13 @@ impl<const P: usize, I: InputSource + ?Sized, S: OutputSink + ?Sized> pulp::With
                 m.output::<P>(&z, &mut y);
                 sink.record(k, &y[..rec.ny]);
             }
+            if STOP {
+                if sink.finished() {
+                    return Some(if k == 0 { (0, z, io.u) } else { (k, z_prev, io.u_prev) });
+                }
+                z_prev.re.copy_from_slice(&z.re);
+                z_prev.im.copy_from_slice(&z.im);
+            }
             m.advance(&mut z, &io.u);
             if k % FLUSH_EVERY == 0 {
                 flush_subnormal(&mut z.re);
@@ -517,6 +592,7 @@ impl<const P: usize, I: InputSource + ?Sized, S: OutputSink + ?Sized> pulp::With
             }
             io.shift();
         }
+        None
     }
 }
 
@@ -667,6 +743,8 @@ fn modal_recursion(
         },
         vinv_re: vec![0.0; nm * ns],
         vinv_im: vec![0.0; nm * ns],
+        v_re: vec![0.0; ns * nm],
+        v_im: vec![0.0; ns * nm],
     };
     let bc = b.map(|x| Complex64::new(x, 0.0));
     let cc = ss.c.map(|x| Complex64::new(x, 0.0));
@@ -689,6 +767,8 @@ fn modal_recursion(
         for l in 0..ns {
             m.vinv_re[slot * ns + l] = vinv[(j, l)].re;
             m.vinv_im[slot * ns + l] = vinv[(j, l)].im;
+            m.v_re[l * nm + slot] = fold * v[(l, j)].re;
+            m.v_im[l * nm + slot] = fold * v[(l, j)].im;
         }
         for r in 0..ns {
             let vr = v[(r, j)];

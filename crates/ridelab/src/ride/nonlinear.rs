@@ -13,9 +13,10 @@
 
 use super::result::{ContactResult, DamperResult, StopResult};
 use crate::dynamics::nonlinear::{
-    GridPoint, Law, NonlinearSink, Origin, Role, RunStats, Solver, StateMap, StopSide, from_vehicle,
+    Around, GridPoint, IdleCheck, Law, LinearPath, NonlinearSink, Origin, Role, RunStats, Solver, StateMap, StopSide,
+    from_vehicle,
 };
-use crate::dynamics::{FnInput, OutputSink, StateSpace};
+use crate::dynamics::{FnInput, Method, OutputSink, Recursion, StateSpace};
 use crate::error::Error;
 use crate::vehicle::model::Quantity;
 use crate::vehicle::{Assembly, Target, Vehicle};
@@ -42,7 +43,8 @@ pub(super) struct Outcome {
 
 /// Drives `vehicle` over `road(x, wheel)` as [`super::grid::drive`] does, with its nonlinear
 /// elements, feeding every step's outputs to `sink` and, with `record_stops`, keeping every
-/// stop's force. Starts from equilibrium on the first sample's road heights.
+/// stop's force. Starts from equilibrium on the first sample's road heights, on the linear
+/// recursion while nothing is active (`dynamics/nonlinear/idle.rs`).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn drive<R, S>(
     vehicle: &Vehicle,
@@ -53,6 +55,39 @@ pub(super) fn drive<R, S>(
     duration_s: f64,
     dt_s: f64,
     record_stops: bool,
+    sink: &mut S,
+) -> Result<Outcome, Error>
+where
+    R: Fn(f64, usize) -> f64,
+    S: OutputSink + ?Sized,
+{
+    drive_by(
+        vehicle,
+        asm,
+        ss,
+        road,
+        speed_mps,
+        duration_s,
+        dt_s,
+        record_stops,
+        true,
+        sink,
+    )
+}
+
+/// [`drive`], on the linear path first or (`linear_path = false`, the reference the tests
+/// compare it with) on the solver from the start.
+#[allow(clippy::too_many_arguments)]
+fn drive_by<R, S>(
+    vehicle: &Vehicle,
+    asm: &Assembly,
+    ss: &StateSpace,
+    road: R,
+    speed_mps: f64,
+    duration_s: f64,
+    dt_s: f64,
+    record_stops: bool,
+    linear_path: bool,
     sink: &mut S,
 ) -> Result<Outcome, Error>
 where
@@ -159,7 +194,32 @@ where
         rates,
         sink,
     };
-    let stats = solver.run(&s0, &mut input, &mut adapter)?;
+    // The linear path first (`dynamics/nonlinear/idle.rs`): the recursion while nothing is
+    // active, the solver from the grid point before the first one where something is.
+    let mut u1 = vec![0.0; nu];
+    input_at(1.min(n_steps - 1), &mut u1);
+    let (regimes, idle) = solver.start_regimes(&s0, &u0, &u1);
+    let stats = if idle && linear_path {
+        let with_rate: Vec<bool> = adapter.rates.iter().map(Option::is_some).collect();
+        let path = solver.linear_path(ss, &regimes, &with_rate);
+        let recursion = Recursion::new(&path.ss, dt_s, Method::Auto)?;
+        let mut idle = Idle {
+            check: IdleCheck::new(&path),
+            path: &path,
+            out: &mut adapter,
+            finished: false,
+            before: u0.clone(),
+            at: u0.clone(),
+            after: u0.clone(),
+        };
+        match recursion.run_until(&mut input, &mut idle) {
+            None => RunStats::default(),
+            Some((0, _)) => solver.run(&s0, &mut input, &mut adapter)?,
+            Some((k, s)) => solver.run_from(k - 1, &s, &mut input, &mut adapter)?,
+        }
+    } else {
+        solver.run(&s0, &mut input, &mut adapter)?
+    };
     Ok(Outcome {
         stats,
         origins,
@@ -168,6 +228,63 @@ where
         force_range_n: adapter.force_range_n,
         stop_forces_n: adapter.stop_forces_n,
     })
+}
+
+/// The linear path's sink: each grid point checked as the solver would check it, then its
+/// outputs given on as [`Outputs`] gives the solver's (nothing active: no deviation force, each
+/// damper at its held damping times its rate).
+struct Idle<'a, 'b, F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> {
+    check: IdleCheck,
+    path: &'a LinearPath,
+    out: &'a mut Outputs<'b, F, S>,
+    finished: bool,
+    before: Vec<f64>,
+    at: Vec<f64>,
+    after: Vec<f64>,
+}
+
+impl<F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> OutputSink for Idle<'_, '_, F, S> {
+    #[inline]
+    fn record(&mut self, k: usize, y: &[f64]) {
+        if self.finished {
+            return;
+        }
+        let out = &mut *self.out;
+        let n = out.n_steps;
+        // The road at k − 1, k, k + 1, shifted on from the last step's (the recursion records in
+        // order; at k = 0 all three are the first sample's).
+        if k > 0 {
+            std::mem::swap(&mut self.before, &mut self.at);
+            std::mem::swap(&mut self.at, &mut self.after);
+        }
+        if k + 1 < n {
+            (out.input_at)(k + 1, &mut self.after);
+        }
+        // The solver classified the start itself (`Solver::start_regimes`).
+        if k > 0 {
+            let road = Around {
+                before: Some(&self.before),
+                at: &self.at,
+                after: (k + 1 < n).then_some(&self.after[..]),
+            };
+            if !self.check.holds(y, road, out.dt_s) {
+                self.finished = true;
+                return;
+            }
+        }
+        out.sink.record(k, &y[..self.path.outputs]);
+        for (j, (rate, range)) in out.rates.iter().zip(&mut out.force_range_n).enumerate() {
+            let f = rate.as_ref().map_or(0.0, |r| r.held_n_s_m * self.path.rate(y, j));
+            *range = (range.0.max(f), range.1.min(f));
+        }
+        for series in &mut out.stop_forces_n {
+            series.push(0.0);
+        }
+    }
+
+    fn finished(&self) -> bool {
+        self.finished
+    }
 }
 
 /// Road samples kept by [`drive`]: sample `samples[i]` in `u[i * inputs..]`.
@@ -364,4 +481,79 @@ pub(super) fn element_results(vehicle: &Vehicle, outcome: &Outcome) -> (Vec<Stop
         }
     }
     (stops, dampers)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::Recorder;
+
+    /// The 12-DOF car with tyres that lift off and stops 15 mm away, over 40 m of flat road and
+    /// then a class D road: at rest on the linear path, then active on the solver. Its outputs,
+    /// stop forces and events against the solver run from the start.
+    #[test]
+    fn the_linear_path_hands_over_to_the_solver_as_the_solver_would_have_gone_on() {
+        let text = crate::vehicle::BUILT_IN
+            .iter()
+            .find(|(n, _)| *n == "planar-12dof-iso5982")
+            .unwrap()
+            .1
+            .replace(
+                "stiffness_n_m = \"tyre_k\"\n",
+                "stiffness_n_m = \"tyre_k\"\nlift_off = true\n",
+            );
+        let mut text = text;
+        for axle in ["front", "rear"] {
+            text = text.replace(
+                &format!("damping_n_s_m = \"{axle}_c\"\n"),
+                &format!(
+                    "damping_n_s_m = \"{axle}_c\"\nstops = {{ compression_m = 0.015, rebound_m = 0.015, stiffness_n_m = 2e5, damping_n_s_m = 500.0 }}\n"
+                ),
+            );
+        }
+        let v = crate::vehicle::ModelDoc::parse(&text, crate::error::Origin::Text)
+            .unwrap()
+            .resolve(&crate::vehicle::SetChoice::Base)
+            .unwrap();
+        let asm = v.assemble().unwrap();
+        let ss = StateSpace::from_assembly(&asm).unwrap();
+        let spec = crate::road::synth::RoadSpec::class('D', 200.0, 0.05, 1, 3).unwrap();
+        let rough = crate::road::synth::generate(&spec).unwrap().0;
+        // Linear interpolation of the rough road, 40 m on.
+        let road = |x: f64, _wheel: usize| {
+            let t = (x - 40.0) / rough.spacing_m;
+            if t <= 0.0 {
+                return 0.0;
+            }
+            let i = (t.floor() as usize).min(rough.left_m.len() - 2);
+            let f = t - i as f64;
+            rough.left_m[i] * (1.0 - f) + rough.left_m[i + 1] * f
+        };
+        let (speed, duration, dt) = (25.0, 6.0, 1e-3);
+        let run = |linear_path: bool| {
+            let mut rec = Recorder::default();
+            let outcome = drive_by(&v, &asm, &ss, road, speed, duration, dt, true, linear_path, &mut rec).unwrap();
+            (rec.values, outcome)
+        };
+        let ((a, path), (b, solver)) = (run(true), run(false));
+        assert!(!solver.stats.events.is_empty(), "the ride turns active");
+        let first = solver.stats.events[0].time_s;
+        assert!(first > 1.0, "at rest for the first 40 m: first event at {first} s");
+        assert_eq!(path.stats.events.len(), solver.stats.events.len());
+        for (p, q) in path.stats.events.iter().zip(&solver.stats.events) {
+            assert_eq!((p.element, p.from, p.to), (q.element, q.from, q.to));
+            assert!((p.time_s - q.time_s).abs() < 1e-9, "{} against {}", p.time_s, q.time_s);
+        }
+        for (x, y) in a.iter().zip(&b) {
+            let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-12);
+            let worst = x.iter().zip(y).fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+            assert!(worst / scale < 1e-9, "{worst:e} of {scale:e}");
+        }
+        for (x, y) in path.stop_forces_n.iter().zip(&solver.stop_forces_n) {
+            assert_eq!(x.len(), y.len());
+            let worst = x.iter().zip(y).fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+            assert!(worst < 1e-6, "stop force {worst} N");
+        }
+        assert!(path.stats.active_steps <= solver.stats.active_steps);
+    }
 }

@@ -107,7 +107,10 @@ use crate::vehicle::{Assembly, Lower, Vehicle};
 use nalgebra::{DMatrix, DVector, Dyn, LU};
 use num_complex::Complex64;
 
+mod idle;
 mod modal;
+
+pub use idle::{Around, IdleCheck, LinearPath};
 
 /// Newton iterations of the corrector stop when the update is below this, relative to the
 /// largest term of the element laws.
@@ -291,6 +294,41 @@ impl Law {
                 let (lower, upper) = Self::table_margins(points, r, v_m_s);
                 lower.min(upper)
             }
+            _ => unreachable!("unilateral laws handled above"),
+        }
+    }
+
+    /// [`Law::margin`] of regime `r` as pieces affine in `(δ, δ̇)`: the margin is the smallest
+    /// of the pieces `a + b δ + c δ̇` (`Pieces::Least`) or the largest (`Pieces::Most`; a free
+    /// unilateral law, inside its regime while either its penetration or its force says so),
+    /// `+∞` when there is none. What the linear path computes as outputs of the recursion
+    /// (`nonlinear/idle.rs`); tested against [`Law::margin`].
+    pub fn margin_pieces(&self, r: usize) -> (Pieces, Vec<(f64, f64, f64)>) {
+        if let Some((sign, gap, k, c)) = self.unilateral() {
+            // Engagement min(p, p + (c/k)ṗ), p = sign·δ − gap; the margin of free is its negative.
+            let pieces = vec![(-gap, sign, 0.0), (-gap, sign, c / k * sign)];
+            return if r == 0 {
+                (Pieces::Most, pieces.into_iter().map(|(a, b, c)| (-a, -b, -c)).collect())
+            } else {
+                (Pieces::Least, pieces)
+            };
+        }
+        let table = |points: &[(f64, f64)], on_rate: bool| {
+            let nseg = points.len() - 1;
+            let piece = |a: f64, b: f64| if on_rate { (a, 0.0, b) } else { (a, b, 0.0) };
+            let mut out = Vec::new();
+            if r > 0 {
+                out.push(piece(-points[r].0, 1.0));
+            }
+            if r + 1 < nseg {
+                out.push(piece(points[r + 1].0, -1.0));
+            }
+            (Pieces::Least, out)
+        };
+        match self {
+            Law::BilinearDamper { .. } => (Pieces::Least, vec![(0.0, 0.0, if r == 0 { 1.0 } else { -1.0 })]),
+            Law::SpringTable { points } => table(points, false),
+            Law::DamperTable { points } => table(points, true),
             _ => unreachable!("unilateral laws handled above"),
         }
     }
@@ -481,6 +519,15 @@ pub struct RunStats {
     pub sub_steps: usize,
     /// Steps with more than [`MAX_EVENTS_PER_STEP`] events.
     pub unresolved_steps: usize,
+}
+
+/// How a margin combines its affine pieces ([`Law::margin_pieces`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Pieces {
+    /// The smallest piece.
+    Least,
+    /// The largest piece.
+    Most,
 }
 
 /// Receives the state and the elements' deviation forces `Δf` (N) at every grid point.
@@ -1559,6 +1606,110 @@ pub fn from_vehicle(vehicle: &Vehicle, asm: &Assembly) -> (Vec<Element>, Vec<Ori
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The margin's affine pieces (what the linear path reads as outputs of the recursion) give
+    /// the margin itself, for every law and regime, over deflections and rates around each
+    /// boundary.
+    #[test]
+    fn margin_pieces_give_the_margin() {
+        let table = vec![(-0.05, -1000.0), (0.0, 0.0), (0.03, 900.0), (0.1, 5000.0)];
+        let laws = [
+            Law::Contact {
+                stiffness_n_m: 2e5,
+                damping_n_s_m: 300.0,
+            },
+            Law::Stop {
+                side: StopSide::Compression,
+                clearance_m: 0.02,
+                stiffness_n_m: 1e5,
+                damping_n_s_m: 400.0,
+            },
+            Law::Stop {
+                side: StopSide::Rebound,
+                clearance_m: 0.03,
+                stiffness_n_m: 1e5,
+                damping_n_s_m: 0.0,
+            },
+            Law::BilinearDamper {
+                compression_n_s_m: 1000.0,
+                rebound_n_s_m: 3000.0,
+            },
+            Law::SpringTable { points: table.clone() },
+            Law::DamperTable { points: table },
+        ];
+        let mut checked = 0;
+        for law in &laws {
+            for r in 0..law.n_regimes() {
+                let (combine, pieces) = law.margin_pieces(r);
+                for i in 0..41 {
+                    for k in 0..41 {
+                        let (d, v) = (-0.12 + 0.006 * i as f64, -0.6 + 0.03 * k as f64);
+                        let values = pieces.iter().map(|(a, b, c)| a + b * d + c * v);
+                        let m = match combine {
+                            Pieces::Least => values.fold(f64::INFINITY, f64::min),
+                            Pieces::Most => values.fold(f64::NEG_INFINITY, f64::max),
+                        };
+                        let want = law.margin(r, d, v);
+                        assert!(
+                            (m - want).abs() <= 1e-12 * want.abs().max(1.0) || (m.is_infinite() && want.is_infinite()),
+                            "{law:?} regime {r} at ({d}, {v}): pieces {m}, margin {want}"
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 10_000);
+    }
+
+    /// `Recursion::run_until` stops where its sink refuses a step and gives back the state of
+    /// the step before, which the outputs (here the state itself) confirm.
+    #[test]
+    fn run_until_gives_back_the_state_before_the_refused_step() {
+        use crate::dynamics::simulate::{FnInput, Method, OutputSink, Recursion};
+        struct Until {
+            stop_at: usize,
+            seen: Vec<Vec<f64>>,
+            done: bool,
+        }
+        impl OutputSink for Until {
+            fn record(&mut self, k: usize, y: &[f64]) {
+                self.done = k == self.stop_at;
+                self.seen.push(y.to_vec());
+            }
+            fn finished(&self) -> bool {
+                self.done
+            }
+        }
+        let (ss, _) = quarter_car();
+        for method in [Method::Modal, Method::Dense] {
+            let rec = Recursion::new(&ss, 1e-3, method).unwrap();
+            let road = |k: usize, u: &mut [f64]| u[0] = 0.05 * (k as f64 * 0.013).sin();
+            let mut sink = Until {
+                stop_at: 700,
+                seen: Vec::new(),
+                done: false,
+            };
+            let (k, s) = rec
+                .run_until(&mut FnInput { n_steps: 2000, f: road }, &mut sink)
+                .unwrap();
+            assert_eq!((k, sink.seen.len()), (700, 701));
+            // The outputs are the states (C = I, D = 0): step 699's is the state given back.
+            let y = &sink.seen[699];
+            let worst = (0..4).map(|i| (y[i] - s[i]).abs()).fold(0.0, f64::max);
+            let scale = y.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            assert!(worst <= 1e-12 * scale, "{method:?}: {worst:e} of {scale:e}");
+            let mut never = Until {
+                stop_at: usize::MAX,
+                seen: Vec::new(),
+                done: false,
+            };
+            assert!(
+                rec.run_until(&mut FnInput { n_steps: 50, f: road }, &mut never)
+                    .is_none()
+            );
+        }
+    }
     use crate::dynamics::simulate::{FnInput, Method, Recorder, Recursion, WheelSeries};
     use std::f64::consts::PI;
 

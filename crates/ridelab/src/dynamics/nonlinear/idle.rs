@@ -1,0 +1,385 @@
+//! The nonlinear solver's linear path: while every element is in a linear regime (`Δf = 0`:
+//! a tyre on the road, a stop free, a table on its segment through static equilibrium) the
+//! model *is* its linear core `ṡ = As + B₀u + B₁u̇`, which the linear recursion
+//! (`dynamics/simulate.rs`, exact for the first-order hold as the solver's steps are) advances at
+//! a fraction of the solver's cost. So a ride starts on the recursion and checks at every grid
+//! point what the solver checks there: each element's margin at the deflection and rate the step
+//! reaching the point ends on (the rate at that step's road slope `(u_k − u_{k−1})/h`), then the
+//! margins of the elements whose rate reads the road at the next step's slope
+//! (`Solver::flagged_into`, `Solver::grid_point_switches_of`). At the first grid point where a
+//! margin is spent, the recursion stops and the solver goes on from the grid point before, in
+//! the state the recursion reached there ([`super::Solver::run_from`]): that step is the one in
+//! which the solver itself locates the event. A ride in which nothing leaves its linear range
+//! never leaves the recursion.
+//!
+//! **The margins as outputs.** In a fixed regime a margin is the smallest or the largest of a few
+//! pieces affine in the deflection and its rate ([`super::Law::margin_pieces`]),
+//! `a + b(δ₀ + e) + c δ̇` with `e = D s + E u` and `δ̇ = (DA) s + (DB₀) u + E u̇`; so each piece is
+//! an output of the recursion, row `b[D | E | 0] + c[DA | DB₀ | E]` (state, road, road slope)
+//! plus the constant `a + bδ₀`. Rows equal up to a factor (a strut's bump and rebound stops read
+//! its deflection with opposite signs) are one output, scaled. The recursion's road slope is the
+//! central difference; a piece at a one-sided slope `u̇±` adds `c E (u̇± − u̇_c)`. A margin that
+//! would switch to a regime of the same deviation (the solver's silent switch) ends the path too:
+//! the solver takes it from there.
+//!
+//! The recursion and the solver are exact for the same core and agree to rounding; a margin
+//! evaluated in another order of the same sums can differ in its last digits, which moves a
+//! handover by a step only when an event falls within that rounding of a grid point (tests: a
+//! ride that turns active after a stretch of rest against the solver run from the start — every
+//! event and output within 1e-9).
+
+use super::{GridPoint, NonlinearSink, Pieces, RunStats, Solver};
+use crate::dynamics::simulate::InputSource;
+use crate::dynamics::statespace::StateSpace;
+use crate::error::Error;
+use nalgebra::{DMatrix, DVector};
+
+/// One affine piece of an element's margin: `constant + scale·y[row]` at the central slope,
+/// plus `rate·(u̇± − u̇_c)` at a one-sided one (`rate = cE`, empty when zero).
+#[derive(Debug, Clone)]
+struct Piece {
+    row: usize,
+    scale: f64,
+    constant: f64,
+    rate: Vec<f64>,
+}
+
+/// The linear core with the elements' margin pieces (and the rates asked for) as extra
+/// outputs, for the regimes the ride starts in.
+#[derive(Debug, Clone)]
+pub struct LinearPath {
+    /// The core: the model's outputs, then the distinct margin rows, then the rate rows.
+    pub ss: StateSpace,
+    /// The model's own outputs (the first rows).
+    pub outputs: usize,
+    /// Each element's margin: how its pieces combine, and the pieces.
+    margins: Vec<(Pieces, Vec<Piece>)>,
+    /// Each element's rate row, when asked for.
+    rate_row: Vec<Option<usize>>,
+}
+
+impl LinearPath {
+    /// Element `j`'s rate `δ̇` at the central road slope among the outputs `y` (asked for when
+    /// the path was made).
+    pub fn rate(&self, y: &[f64], j: usize) -> f64 {
+        self.rate_row[j].map_or(f64::NAN, |r| y[r])
+    }
+}
+
+/// `[state | road | road slope]` rows, kept distinct up to a factor.
+#[derive(Default)]
+struct Rows {
+    rows: Vec<Vec<f64>>,
+}
+
+impl Rows {
+    /// The row holding `row` up to a factor, and the factor (row index `None` for a zero row).
+    fn place(&mut self, row: Vec<f64>) -> (Option<usize>, f64) {
+        let Some(&lead) = row.iter().find(|x| **x != 0.0) else {
+            return (None, 0.0);
+        };
+        let unit: Vec<f64> = row.iter().map(|x| x / lead).collect();
+        match self.rows.iter().position(|r| *r == unit) {
+            Some(i) => (Some(i), lead),
+            None => {
+                self.rows.push(unit);
+                (Some(self.rows.len() - 1), lead)
+            }
+        }
+    }
+}
+
+impl Solver {
+    /// The regimes the solver starts in from state `s0` on the road heights `u0`, `u1` of the
+    /// first two samples (as [`Solver::run`] classifies them), and whether all are linear.
+    pub fn start_regimes(&self, s0: &DVector<f64>, u0: &[f64], u1: &[f64]) -> (Vec<usize>, bool) {
+        let ne = self.elements.len();
+        let udot: Vec<f64> = u1.iter().zip(u0).map(|(b, a)| (b - a) / self.dt_s).collect();
+        let (mut e, mut v) = (DVector::zeros(ne), DVector::zeros(ne));
+        self.project(
+            s0,
+            &DVector::from_column_slice(u0),
+            &DVector::from_column_slice(&udot),
+            &mut e,
+            &mut v,
+        );
+        let regimes: Vec<usize> = self
+            .elements
+            .iter()
+            .enumerate()
+            .map(|(j, el)| el.law.classify(el.static_deflection_m + e[j], v[j]))
+            .collect();
+        let linear = self.all_linear(&regimes);
+        (regimes, linear)
+    }
+
+    /// The linear core `ss` of this solver with the margin pieces of every element in
+    /// `regimes` appended to its outputs, and the rates of the elements `with_rate` (module
+    /// docs).
+    pub fn linear_path(&self, ss: &StateSpace, regimes: &[usize], with_rate: &[bool]) -> LinearPath {
+        let (ns, nu) = (ss.n_states(), ss.n_inputs());
+        let mut rows = Rows::default();
+        let row_of = |j: usize, b: f64, c: f64| -> Vec<f64> {
+            let mut r = Vec::with_capacity(ns + 2 * nu);
+            r.extend((0..ns).map(|i| b * self.d[(j, i)] + c * self.dv[(j, i)]));
+            r.extend((0..nu).map(|i| b * self.e[(j, i)] + c * self.dvu[(j, i)]));
+            r.extend((0..nu).map(|i| c * self.e[(j, i)]));
+            r
+        };
+        let mut margins = Vec::new();
+        let mut placed = Vec::new();
+        for (j, el) in self.elements.iter().enumerate() {
+            let (combine, pieces) = el.law.margin_pieces(regimes[j]);
+            let mut out = Vec::new();
+            for (a, b, c) in pieces {
+                let (row, scale) = rows.place(row_of(j, b, c));
+                placed.push(row);
+                let rate: Vec<f64> = (0..nu).map(|i| c * self.e[(j, i)]).collect();
+                out.push(Piece {
+                    row: row.unwrap_or(usize::MAX),
+                    scale,
+                    constant: a + b * el.static_deflection_m,
+                    rate: if rate.iter().any(|x| *x != 0.0) {
+                        rate
+                    } else {
+                        Vec::new()
+                    },
+                });
+            }
+            margins.push((combine, out));
+        }
+        let n_margin = rows.rows.len();
+        let mut rate_rows = Vec::new();
+        let rate_row: Vec<Option<usize>> = (0..self.elements.len())
+            .map(|j| {
+                with_rate.get(j).copied().unwrap_or(false).then(|| {
+                    rate_rows.push(row_of(j, 0.0, 1.0));
+                    n_margin + rate_rows.len() - 1
+                })
+            })
+            .collect();
+        let all: Vec<&Vec<f64>> = rows.rows.iter().chain(&rate_rows).collect();
+        let ny = ss.n_outputs();
+        let total = ny + all.len();
+        let stack = |own: &DMatrix<f64>, from: usize, width: usize| {
+            let mut m = DMatrix::zeros(total, width);
+            m.rows_mut(0, ny).copy_from(own);
+            for (i, r) in all.iter().enumerate() {
+                for c in 0..width {
+                    m[(ny + i, c)] = r[from + c];
+                }
+            }
+            m
+        };
+        let mut ext = ss.clone();
+        ext.c = stack(&ss.c, 0, ns);
+        ext.d0 = stack(&ss.d0, ns, nu);
+        ext.d1 = stack(&ss.d1, ns + nu, nu);
+        ext.output_names
+            .extend((0..all.len()).map(|i| format!("element row {i}")));
+        for (_, pieces) in &mut margins {
+            for p in pieces.iter_mut() {
+                if p.row != usize::MAX {
+                    p.row += ny;
+                }
+            }
+        }
+        LinearPath {
+            ss: ext,
+            outputs: ny,
+            margins,
+            rate_row: rate_row.into_iter().map(|r| r.map(|r| ny + r)).collect(),
+        }
+    }
+}
+
+/// The road around grid point `k`: heights at `k − 1`, `k`, `k + 1`, clamped to the ride (as
+/// the recursion takes them), and whether the neighbours exist.
+#[derive(Debug, Clone, Copy)]
+pub struct Around<'a> {
+    /// Heights at `k − 1` (none at the first point).
+    pub before: Option<&'a [f64]>,
+    /// Heights at `k`.
+    pub at: &'a [f64],
+    /// Heights at `k + 1` (none at the last point).
+    pub after: Option<&'a [f64]>,
+}
+
+/// The solver's checks at each grid point of the linear path, on the pieces laid out flat.
+#[derive(Debug, Clone)]
+pub struct IdleCheck {
+    /// Per piece: constant, scale and output row (`usize::MAX`: none).
+    constant: Vec<f64>,
+    scale: Vec<f64>,
+    row: Vec<usize>,
+    /// Per element: its pieces `[first, end)` and whether their largest is the margin.
+    elements: Vec<(usize, usize, bool)>,
+    /// The pieces whose value reads the road's slope, with `cE` (`nu` each), and the elements
+    /// they belong to.
+    rate_pieces: Vec<usize>,
+    rate: Vec<f64>,
+    rate_elements: Vec<usize>,
+    /// Each piece's value at the central slope, then at a one-sided one; the central values of
+    /// the pieces that read the slope.
+    value: Vec<f64>,
+    central: Vec<f64>,
+    /// The road's slope change `u̇± − u̇_c` at each side.
+    before: Vec<f64>,
+    after: Vec<f64>,
+}
+
+impl IdleCheck {
+    /// The checks on the outputs of `path`.
+    pub fn new(path: &LinearPath) -> Self {
+        let nu = path.ss.n_inputs();
+        let mut c = IdleCheck {
+            constant: Vec::new(),
+            scale: Vec::new(),
+            row: Vec::new(),
+            elements: Vec::new(),
+            rate_pieces: Vec::new(),
+            rate: Vec::new(),
+            rate_elements: Vec::new(),
+            value: Vec::new(),
+            central: Vec::new(),
+            before: vec![0.0; nu],
+            after: vec![0.0; nu],
+        };
+        for (j, (combine, pieces)) in path.margins.iter().enumerate() {
+            let first = c.constant.len();
+            for p in pieces {
+                if !p.rate.is_empty() {
+                    c.rate_pieces.push(c.constant.len());
+                    c.rate.extend_from_slice(&p.rate);
+                    if c.rate_elements.last() != Some(&j) {
+                        c.rate_elements.push(j);
+                    }
+                }
+                c.constant.push(p.constant);
+                c.scale.push(p.scale);
+                c.row.push(p.row);
+            }
+            c.elements.push((first, c.constant.len(), *combine == Pieces::Most));
+        }
+        c.value = vec![0.0; c.constant.len()];
+        c.central = vec![0.0; c.rate_pieces.len()];
+        c
+    }
+
+    /// Element `j`'s margin from the pieces' values.
+    #[inline(always)]
+    fn margin(&self, j: usize) -> f64 {
+        let (first, end, most) = self.elements[j];
+        let v = &self.value[first..end];
+        if most {
+            v.iter().fold(f64::NEG_INFINITY, |m, x| m.max(*x))
+        } else {
+            v.iter().fold(f64::INFINITY, |m, x| m.min(*x))
+        }
+    }
+
+    /// The values of the pieces that read the road's slope at the slope change after the grid
+    /// point (`after`) or before it, from their central values.
+    #[inline(always)]
+    fn at_slope(&mut self, after: bool) {
+        let nu = self.before.len();
+        let change = if after { &self.after } else { &self.before };
+        for (i, &p) in self.rate_pieces.iter().enumerate() {
+            let mut x = self.central[i];
+            for (r, d) in self.rate[i * nu..(i + 1) * nu].iter().zip(change) {
+                x += r * d;
+            }
+            self.value[p] = x;
+        }
+    }
+
+    /// Whether grid point `k ≥ 1` of the linear path is also the solver's: no margin spent at
+    /// the outputs `y` of `path.ss` there. False ends the path: the solver goes on from grid
+    /// point `k − 1`.
+    #[inline]
+    pub fn holds(&mut self, y: &[f64], road: Around<'_>, dt_s: f64) -> bool {
+        let prev = road.before.unwrap_or(road.at);
+        let next = road.after.unwrap_or(road.at);
+        for i in 0..self.before.len() {
+            let central = (next[i] - prev[i]) / (2.0 * dt_s);
+            self.before[i] = (road.at[i] - prev[i]) / dt_s - central;
+            self.after[i] = (next[i] - road.at[i]) / dt_s - central;
+        }
+        for (((v, c), s), &r) in self
+            .value
+            .iter_mut()
+            .zip(&self.constant)
+            .zip(&self.scale)
+            .zip(&self.row)
+        {
+            *v = if r == usize::MAX { *c } else { c + s * y[r] };
+        }
+        for (c, &p) in self.central.iter_mut().zip(&self.rate_pieces) {
+            *c = self.value[p];
+        }
+        // The end of the step reaching the point, at that step's slope.
+        self.at_slope(false);
+        if (0..self.elements.len()).any(|j| self.margin(j) < 0.0) {
+            return false;
+        }
+        // The next step's slope, for the elements whose rate reads the road.
+        if road.after.is_some() && !self.rate_pieces.is_empty() {
+            self.at_slope(true);
+            if self.rate_elements.iter().any(|&j| self.margin(j) < 0.0) {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+/// The steps of an input from step `k0` on.
+struct From<'a, I: ?Sized> {
+    k0: usize,
+    inner: &'a mut I,
+}
+
+impl<I: InputSource + ?Sized> InputSource for From<'_, I> {
+    fn n_steps(&self) -> usize {
+        self.inner.n_steps().saturating_sub(self.k0)
+    }
+    fn fill(&mut self, k: usize, u: &mut [f64]) {
+        self.inner.fill(self.k0 + k, u)
+    }
+}
+
+/// A sink that receives a run from grid point `k0` as steps `k0 + 1 …` (grid point `k0` was
+/// recorded before).
+struct After<'a, S: ?Sized> {
+    k0: usize,
+    inner: &'a mut S,
+}
+
+impl<S: NonlinearSink + ?Sized> NonlinearSink for After<'_, S> {
+    #[inline(always)]
+    fn record(&mut self, k: usize, at: &GridPoint<'_>) {
+        if k > 0 {
+            self.inner.record(self.k0 + k, at);
+        }
+    }
+}
+
+impl Solver {
+    /// Goes on from grid point `k0` in the physical state `s` over the input's steps from `k0`,
+    /// as [`Solver::run`] would from there (its regimes classified at `s`): the sink receives
+    /// steps `k0 + 1 …` (not `k0`), the events carry their times from the input's start.
+    pub fn run_from<I: InputSource + ?Sized, S: NonlinearSink + ?Sized>(
+        &self,
+        k0: usize,
+        s: &DVector<f64>,
+        input: &mut I,
+        sink: &mut S,
+    ) -> Result<RunStats, Error> {
+        let mut stats = self.run(s, &mut From { k0, inner: input }, &mut After { k0, inner: sink })?;
+        let t0 = k0 as f64 * self.dt_s;
+        for e in &mut stats.events {
+            e.time_s += t0;
+        }
+        Ok(stats)
+    }
+}
