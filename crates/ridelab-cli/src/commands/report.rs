@@ -38,6 +38,7 @@ fn bad(m: String) -> anyhow::Error {
 pub fn run(a: &Args) -> anyhow::Result<()> {
     let given = &a.results;
     let is_batch = given.join("runs.csv").is_file();
+    let job = !given.is_dir() && is_job_file(given);
     let saved_ride = if given.is_dir() {
         given.join(super::ride::SAVED_RIDE)
     } else {
@@ -46,28 +47,59 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     let out = a.out.clone().unwrap_or_else(|| {
         if given.is_dir() {
             given.join("report.html").display().to_string()
+        } else if job {
+            // Where the batch report puts a job's ride page.
+            let stem = given
+                .file_stem()
+                .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+            given
+                .parent()
+                .and_then(Path::parent)
+                .map_or_else(
+                    || given.with_extension("html"),
+                    |f| f.join("rides").join(format!("{stem}.html")),
+                )
+                .display()
+                .to_string()
         } else {
             given.with_extension("html").display().to_string()
         }
     });
-    // The output's path before any change of the working directory.
+    // The output's path, resolved before any change of the working directory and checked
+    // before any ride runs.
     let out_path = if out == STDOUT {
         PathBuf::from(STDOUT)
     } else {
-        std::path::absolute(&out).map_err(|e| ridelab::Error::io(&out, e))?
+        if out.is_empty() {
+            return Err(bad("--out: an empty path".into()));
+        }
+        let p = std::path::absolute(&out).map_err(|e| ridelab::Error::io(&out, e))?;
+        check_output(&p, given, is_batch || job)?;
+        p
     };
     if is_batch {
         return batch_page(given, &out, &out_path, !a.no_ride_pages);
     }
-    if !saved_ride.is_file() {
+    if given.is_dir() && !given.join(super::ride::OUT_MANIFEST).is_file() {
         return Err(bad(format!(
-            "{}: neither a batch's results folder (no runs.csv) nor a saved ride (no {})",
+            "{}: neither a batch's results folder (no runs.csv) nor a finished `ridelab ride --out` folder (no {}{})",
             given.display(),
-            super::ride::SAVED_RIDE
+            super::ride::OUT_MANIFEST,
+            if saved_ride.is_file() {
+                "; its ride.json may be of an interrupted or failed run"
+            } else {
+                ""
+            }
         )));
     }
-    let text = std::fs::read_to_string(&saved_ride).map_err(|e| ridelab::Error::io(saved_ride.display(), e))?;
-    let doc: serde_json::Value = serde_json::from_str(&text)
+    if !saved_ride.is_file() {
+        return Err(bad(format!(
+            "{}: not a file; `ridelab report` reads a batch's results folder, a saved ride or a batch job file",
+            saved_ride.display()
+        )));
+    }
+    let bytes = std::fs::read(&saved_ride).map_err(|e| ridelab::Error::io(saved_ride.display(), e))?;
+    let doc: serde_json::Value = serde_json::from_slice(&bytes)
         .map_err(|e| ridelab::Error::data_in(saved_ride.display(), format!("not JSON: {e}")))?;
     let html = if doc.get("key").is_some() {
         job_page(&saved_ride)?
@@ -75,6 +107,72 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         ride_page(&saved_ride, &doc)?
     };
     write(&out, &out_path, &html)
+}
+
+/// A batch job file's name: `NNNNNN.json` in a `runs` folder.
+fn is_job_file(path: &Path) -> bool {
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+    let in_runs = path.parent().and_then(Path::file_name).is_some_and(|n| n == "runs");
+    in_runs && name.len() == 11 && name.ends_with(".json") && name[..6].bytes().all(|b| b.is_ascii_digit())
+}
+
+/// Refuses an output that is the input, or (for a batch's folder and its job files) any file
+/// of the results folder but a page at its top or under `rides/`: the page would replace what
+/// it is drawn from.
+fn check_output(out: &Path, given: &Path, results_folder: bool) -> anyhow::Result<()> {
+    let canonical = |p: &Path| {
+        let parent = p.parent().unwrap_or(Path::new("."));
+        let parent = if parent.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            parent
+        };
+        std::fs::canonicalize(parent)
+            .ok()
+            .map(|d| d.join(p.file_name().unwrap_or_default()))
+    };
+    let Some(out_c) = canonical(out) else {
+        return Err(bad(format!("--out {}: its folder does not exist", out.display())));
+    };
+    if out_c.is_dir() {
+        return Err(bad(format!("--out {}: a folder", out.display())));
+    }
+    let input = if given.is_dir() {
+        std::fs::canonicalize(given).ok()
+    } else {
+        canonical(given)
+    };
+    if input.as_deref() == Some(out_c.as_path()) {
+        return Err(bad(format!("--out {}: the input itself", out.display())));
+    }
+    let folder = if given.is_dir() {
+        input.clone()
+    } else if results_folder {
+        // A job file's results folder: the folder above `runs/`.
+        input
+            .as_deref()
+            .and_then(Path::parent)
+            .and_then(Path::parent)
+            .map(Path::to_path_buf)
+    } else {
+        None
+    };
+    if let Some(folder) = folder
+        && let Ok(inside) = out_c.strip_prefix(&folder)
+    {
+        let parts: Vec<_> = inside.components().collect();
+        let html = out_c.extension().is_some_and(|e| e.eq_ignore_ascii_case("html"));
+        let allowed = html && (parts.len() == 1 || (parts.len() == 2 && inside.starts_with("rides")));
+        if !allowed {
+            return Err(bad(format!(
+                "--out {}: a file of the results it is drawn from ({}); write the page at the folder's top, \
+                 under rides/, or elsewhere",
+                out.display(),
+                folder.display()
+            )));
+        }
+    }
+    Ok(())
 }
 
 fn write(out: &str, path: &Path, html: &str) -> anyhow::Result<()> {
@@ -114,10 +212,12 @@ fn batch_page(folder: &Path, out: &str, out_path: &Path, ride_pages: bool) -> an
         format!("{}/", folder.display())
     };
     let pages: Vec<RidePage> = if ride_pages {
-        // A folder an older ridelab wrote has no batch.json: its page, without ride pages.
-        let reopened = Batch::reopen(&folder)
+        // A folder an older ridelab wrote has no batch.json: its page, without ride pages. The
+        // manifest's relative paths are the batch's working directory's.
+        let reopened = Batch::saved_working_dir(&folder)
             .map_err(anyhow::Error::from)
-            .and_then(|(b, working_dir)| enter(&working_dir, &folder).map(|()| b))
+            .and_then(|working_dir| enter(working_dir.as_path(), &folder))
+            .and_then(|()| Ok(Batch::reopen(&folder)?))
             .map_err(|e| e.to_string());
         let pages = batch::write_ride_pages(&folder, &results, reopened.as_ref().map_err(String::as_str))?;
         for p in &pages {
@@ -156,8 +256,17 @@ fn job_page(job_file: &Path) -> anyhow::Result<String> {
             job_file.display()
         )));
     };
-    let (b, working_dir) = Batch::reopen(folder)?;
-    enter(&working_dir, folder)?;
+    enter(&Batch::saved_working_dir(folder)?, folder)?;
+    let b = Batch::reopen(folder)?;
+    // The file given must be the job's own (not a copy under another name).
+    if index >= b.jobs().len() || std::fs::canonicalize(b.job_file(index)).ok().as_deref() != Some(job_file.as_path()) {
+        return Err(bad(format!(
+            "{}: not one of the batch's job files (job {index} of {} is {})",
+            job_file.display(),
+            b.jobs().len(),
+            b.job_file(index.min(b.jobs().len().saturating_sub(1))).display()
+        )));
+    }
     let done = b.rerun(index)?;
     let job = &b.jobs()[index];
     Ok(ridelab::report::html::ride_report(
@@ -197,7 +306,17 @@ fn ride_page(path: &Path, doc: &serde_json::Value) -> anyhow::Result<String> {
     args.out = None;
     args.report = Some(STDOUT.into());
     enter(Path::new(working_dir), path)?;
-    let done = super::ride::execute(&args)?;
+    let done = super::ride::execute(&args).map_err(|e| {
+        let code = e.downcast_ref::<ridelab::Error>().map(ridelab::Error::is_bad_input);
+        let m = format!(
+            "{}: driving the saved ride again (in {working_dir}): {e}",
+            path.display()
+        );
+        match code {
+            Some(false) => anyhow::Error::msg(m),
+            _ => bad(m),
+        }
+    })?;
     let again = serde_json::to_value(&done.rides)?;
     if let Some(d) = first_difference("runs", &doc["runs"], &again) {
         return Err(bad(format!(

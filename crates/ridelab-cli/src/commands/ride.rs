@@ -185,11 +185,15 @@ pub fn execute(a: &Args) -> anyhow::Result<Done> {
         std::fs::create_dir_all(dir)
             .map_err(|e| ridelab::Error::io(format!("--out {}: cannot create", dir.display()), e))?;
         ridelab::report::output::clean_stale_temporaries(dir);
-        match std::fs::remove_file(dir.join(OUT_MANIFEST)) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                return Err(ridelab::Error::io(dir.join(OUT_MANIFEST).display(), e).into());
+        // The listing and the saved ride of an earlier run go first: until this run writes them
+        // again, the folder says it holds no finished set.
+        for name in [OUT_MANIFEST, SAVED_RIDE] {
+            match std::fs::remove_file(dir.join(name)) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                    return Err(ridelab::Error::io(dir.join(name).display(), e).into());
+                }
+                _ => {}
             }
-            _ => {}
         }
     }
     // Speeds and contact models run in parallel; the bar is drawn only on a terminal.

@@ -68,6 +68,33 @@ seed = 3
         .opt("--out", alone.to_str().unwrap())
         .ok();
     assert_eq!(std::fs::read_to_string(&alone).unwrap(), page);
+    // By default a job's page goes where the batch report puts it; from another folder too.
+    std::fs::remove_file(out.join("rides/000002.html")).unwrap();
+    ridelab(&["report", out.join("runs/000002.json").to_str().unwrap()])
+        .in_dir(&std::env::temp_dir())
+        .ok();
+    assert_eq!(std::fs::read_to_string(out.join("rides/000002.html")).unwrap(), page);
+    // A copy of a job file under another name is not that job's.
+    std::fs::copy(out.join("runs/000005.json"), out.join("runs/000001.json.bak")).unwrap();
+    std::fs::copy(out.join("runs/000005.json"), dir.join("000001.json")).unwrap();
+    ridelab(&["report", dir.join("000001.json").to_str().unwrap()])
+        .fails_cleanly(2, &["000001.json", "runs/NNNNNN.json"]);
+    std::fs::remove_file(out.join("runs/000001.json.bak")).unwrap();
+    // The page never replaces what it is drawn from.
+    for target in ["runs.csv", "batch.json", "runs/000000.json", "rides/notes.txt"] {
+        let t = out.join(target);
+        let before = std::fs::read(&t).ok();
+        ridelab(&["report", out.to_str().unwrap(), "--no-ride-pages"])
+            .opt("--out", t.to_str().unwrap())
+            .fails_cleanly(2, &["--out", "a file of the results it is drawn from"]);
+        assert_eq!(std::fs::read(&t).ok(), before, "{target}");
+    }
+    ridelab(&["report", out.join("runs/000000.json").to_str().unwrap()])
+        .opt("--out", out.join("runs/000000.json").to_str().unwrap())
+        .fails_cleanly(2, &["--out", "the input itself"]);
+    ridelab(&["report", out.to_str().unwrap()])
+        .opt("--out", dir.join("no/such/folder.html").to_str().unwrap())
+        .fails_cleanly(2, &["--out", "its folder does not exist"]);
     // A job file whose numbers the job no longer gives: no page (the earlier one removed), the
     // reason on the batch page and on stderr; the job file alone is refused.
     let job = out.join("runs/000002.json");
@@ -125,7 +152,7 @@ seed = 3
     // Standard output, and the refusals.
     let to_stdout = ridelab(&["report", out.to_str().unwrap()]).opt("--out", "-").ok();
     assert!(to_stdout.stdout.starts_with("<!DOCTYPE html>"));
-    ridelab(&["report", dir.to_str().unwrap()]).fails_cleanly(2, &["no runs.csv", "no ride.json"]);
+    ridelab(&["report", dir.to_str().unwrap()]).fails_cleanly(2, &["no runs.csv", "no ridelab-outputs.json"]);
     ridelab(&["report", manifest.to_str().unwrap()]).fails_cleanly(2, &["batch.toml", "not JSON"]);
     std::fs::write(dir.join("runs.csv"), "a,b\n1,2\n").unwrap();
     ridelab(&["report", dir.to_str().unwrap()]).fails_cleanly(2, &["not a batch's runs table", "no column road"]);
@@ -181,6 +208,16 @@ fn a_saved_ride_gets_its_report_again() {
         std::fs::read_to_string(dir.join("series/report.html")).unwrap(),
         direct_html
     );
+    // A folder whose run did not finish (no listing) is refused, though an older ride.json
+    // would be there.
+    std::fs::remove_file(dir.join("series/ridelab-outputs.json")).unwrap();
+    ridelab(&["report", dir.join("series").to_str().unwrap()])
+        .fails_cleanly(2, &["ridelab-outputs.json", "interrupted"]);
+    // The saved ride is never the page's own path.
+    ridelab(&["report", dir.join("ride.json").to_str().unwrap()])
+        .opt("--out", dir.join("ride.json").to_str().unwrap())
+        .fails_cleanly(2, &["the input itself"]);
+    assert!(std::fs::read_to_string(dir.join("ride.json")).unwrap().starts_with('{'));
     // The road changed since: refused, nothing written.
     ridelab(&["road", "generate", "--class", "D", "--length", "200", "--seed", "4"])
         .opt("-o", road.to_str().unwrap())
@@ -193,4 +230,40 @@ fn a_saved_ride_gets_its_report_again() {
     // Not a saved ride: a ride's JSON of another command, or no command line.
     std::fs::write(dir.join("other.json"), r#"{"runs": []}"#).unwrap();
     ridelab(&["report", dir.join("other.json").to_str().unwrap()]).fails_cleanly(2, &["not a saved ride"]);
+}
+
+/// A batch over a folder of profiles named relative to its manifest, at a speed whose decimal
+/// form has every digit: its ride pages are made from any working directory (the batch's
+/// settings read back to the bit, the manifest's paths taken from the folder it ran in), and a
+/// `batch.json` that asks for more jobs than the limit is refused before any is listed.
+#[test]
+fn ride_pages_of_a_batch_over_a_folder_from_elsewhere() {
+    let dir = temp_dir("report-dirs");
+    std::fs::create_dir_all(dir.join("profiles")).unwrap();
+    std::fs::create_dir_all(dir.join("cfg")).unwrap();
+    for seed in ["1", "2"] {
+        ridelab(&["road", "generate", "--class", "D", "--length", "120", "--seed", seed])
+            .opt("-o", dir.join(format!("profiles/r{seed}.csv")).to_str().unwrap())
+            .ok();
+    }
+    std::fs::write(
+        dir.join("cfg/m.toml"),
+        "vehicles = [\"planar-12dof-iso5982\"]\nspeeds_kmh = [117.63331139400017]\nprofile_dirs = [\"../profiles\"]\n",
+    )
+    .unwrap();
+    ridelab(&["batch", "cfg/m.toml", "--out", "out"]).in_dir(&dir).ok();
+    let ran = ridelab(&["report", dir.join("out").to_str().unwrap()])
+        .in_dir(&std::env::temp_dir())
+        .ok();
+    assert!(ran.stderr.contains("2 ride pages"), "{}", ran.stderr);
+    assert!(dir.join("out/rides/000000.html").is_file() && dir.join("out/rides/000001.html").is_file());
+    // batch.json asking for a billion synthetic roads: refused at once, not listed.
+    let saved = std::fs::read_to_string(dir.join("out/batch.json")).unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&saved).unwrap();
+    doc["manifest"]["synthetic"] =
+        serde_json::json!([{"class": "C", "count": 1_000_000_000u64, "length_m": 100.0, "spacing_m": 0.05}]);
+    std::fs::write(dir.join("out/batch.json"), doc.to_string()).unwrap();
+    let started = std::time::Instant::now();
+    ridelab(&["report", dir.join("out/runs/000000.json").to_str().unwrap()]).fails_cleanly(2, &["jobs", "limit"]);
+    assert!(started.elapsed().as_secs() < 20);
 }

@@ -276,7 +276,8 @@ pub struct RidePage {
 /// the working directory, which the caller sets to the batch's (returned by
 /// [`crate::study::batch::Batch::reopen`]). A job that cannot be driven again (an input changed or
 /// gone) gets its reason instead of a page, and an earlier page of it is removed; `batch` is the
-/// reason for every road when the batch cannot be reopened. Failing to write a page is an error.
+/// reason for every road when the batch cannot be reopened (earlier pages are then left). Failing
+/// to write a page is an error.
 pub fn write_ride_pages(
     folder: &Path,
     b: &BatchResults,
@@ -312,13 +313,16 @@ pub fn write_ride_pages(
             let page = match index.map(|k| (k, rerun(k))) {
                 None => Err(format!("{file}: not a job file's name")),
                 Some((k, Err(why))) => {
-                    // A page of an earlier report would no longer be this job's.
-                    let stale = folder.join(page_of(k));
-                    match std::fs::remove_file(&stale) {
-                        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                            return Err(Error::io(format!("{}: cannot remove", stale.display()), e));
+                    // A page of an earlier report would no longer be this job's (when the batch
+                    // itself could not be reopened, nothing is known of the job: its page stays).
+                    if batch.is_ok() {
+                        let stale = folder.join(page_of(k));
+                        match std::fs::remove_file(&stale) {
+                            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                                return Err(Error::io(format!("{}: cannot remove", stale.display()), e));
+                            }
+                            _ => {}
                         }
-                        _ => {}
                     }
                     Err(why)
                 }

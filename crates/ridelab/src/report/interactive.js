@@ -98,7 +98,13 @@
     };
     var chart = new uPlot(opts, data, host);
     chart.ridelabSpec = spec;
-    chart.ridelabFull = [Math.min.apply(null, x), Math.max.apply(null, x)];
+    // The data's range (a loop: spreading a long array into Math.min overflows the stack).
+    var lo = Infinity, hi = -Infinity;
+    for (var i = 0; i < x.length; i++) {
+      if (x[i] != null && x[i] < lo) lo = x[i];
+      if (x[i] != null && x[i] > hi) hi = x[i];
+    }
+    chart.ridelabFull = [lo, hi];
     panAndWheel(chart);
     charts.push(chart);
   }
@@ -133,9 +139,11 @@
       document.addEventListener("mouseup", up);
     }, true);
     over.addEventListener("wheel", function (e) {
+      var lo = u.scales.x.min, hi = u.scales.x.max, full = u.ridelabFull;
+      // Zoomed all the way out, the wheel down scrolls the page as anywhere else.
+      if (e.deltaY > 0 && lo <= full[0] && hi >= full[1]) return;
       e.preventDefault();
       var rect = over.getBoundingClientRect();
-      var lo = u.scales.x.min, hi = u.scales.x.max;
       var at = lo + (hi - lo) * (e.clientX - rect.left) / rect.width;
       var f = e.deltaY < 0 ? 0.8 : 1.25;
       var r = clampTo(at - (at - lo) * f, at + (hi - at) * f);

@@ -789,6 +789,21 @@ struct SavedBatch {
     ridelab: String,
 }
 
+/// The saved settings of the batch in `out_dir`.
+fn read_saved(out_dir: &Path) -> Result<SavedBatch, Error> {
+    let path = out_dir.join(SAVED_BATCH);
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        Error::io(
+            format!(
+                "{}: the batch's settings (a folder written by an older ridelab has none: run the batch again)",
+                path.display()
+            ),
+            e,
+        )
+    })?;
+    serde_json::from_str(&text).map_err(|e| Error::data_in(path.display(), e.to_string()))
+}
+
 /// How far a number of a job run again may be from the batch's (relative): the runs are
 /// deterministic, so only a different machine's floating-point paths (the SIMD dispatch) may move
 /// the last digits.
@@ -911,27 +926,29 @@ impl Batch {
         Ok(self.jobs.par_iter().map(|j| j.key(&self.manifest)).collect())
     }
 
-    /// The batch whose results are in `out_dir` (from its [`SAVED_BATCH`]), and the working
-    /// directory it ran in: relative paths of its manifest resolve against the process's
-    /// working directory, so a caller in another one changes to it before [`rerun`](Batch::rerun).
-    pub fn reopen(out_dir: &Path) -> Result<(Self, PathBuf), Error> {
-        let path = out_dir.join(SAVED_BATCH);
-        let text = std::fs::read_to_string(&path).map_err(|e| {
-            Error::io(
-                format!(
-                    "{}: the batch's settings (a folder written by an older ridelab has none: run the batch again)",
-                    path.display()
-                ),
-                e,
-            )
-        })?;
-        let saved: SavedBatch =
-            serde_json::from_str(&text).map_err(|e| Error::data_in(path.display(), e.to_string()))?;
+    /// The working directory the batch whose results are in `out_dir` ran in (from its
+    /// [`SAVED_BATCH`]): the relative paths of its manifest resolve against the process's working
+    /// directory, so a caller in another one changes to it before [`reopen`](Batch::reopen).
+    pub fn saved_working_dir(out_dir: &Path) -> Result<PathBuf, Error> {
+        Ok(read_saved(out_dir)?.working_dir)
+    }
+
+    /// The batch whose results are in `out_dir`, from its [`SAVED_BATCH`], its manifest checked
+    /// as a manifest file is (every value, the number of jobs) before its jobs are listed.
+    /// Relative paths resolve against the working directory ([`Batch::saved_working_dir`]).
+    pub fn reopen(out_dir: &Path) -> Result<Self, Error> {
+        let saved = read_saved(out_dir)?;
         let manifest = Manifest {
             pairs: saved.pairs,
             ..saved.manifest
         };
-        Ok((Batch::new(&manifest, &saved.base, out_dir)?, saved.working_dir))
+        manifest.check(&out_dir.join(SAVED_BATCH))?;
+        Batch::new(&manifest, &saved.base, out_dir)
+    }
+
+    /// The path of job `index`'s file.
+    pub fn job_file(&self, index: usize) -> PathBuf {
+        self.job_path(index)
     }
 
     /// Drives job `index` again, recording its time histories, and checks that it gives the
