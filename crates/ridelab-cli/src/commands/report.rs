@@ -37,7 +37,7 @@ fn bad(m: String) -> anyhow::Error {
 
 pub fn run(a: &Args) -> anyhow::Result<()> {
     let given = &a.results;
-    let is_batch = given.join("runs.csv").is_file();
+    let is_batch = given.join("runs.csv").is_file() || given.join("runs.parquet").is_file();
     let job = !given.is_dir() && is_job_file(given);
     let saved_ride = if given.is_dir() {
         given.join(super::ride::SAVED_RIDE)

@@ -140,6 +140,33 @@ seed = 3
         );
         assert!(std::path::Path::new(link).is_file(), "{link}");
     }
+    // From the Parquet tables alone: the same figures and worst roads.
+    let csv_page = std::fs::read_to_string(out.join("report.html")).unwrap();
+    let only_parquet = dir.join("parquet-only");
+    std::fs::create_dir_all(&only_parquet).unwrap();
+    for f in ["runs.parquet", "deltas.parquet"] {
+        std::fs::copy(out.join(f), only_parquet.join(f)).unwrap();
+    }
+    ridelab(&["report", only_parquet.to_str().unwrap()]).ok();
+    let parquet_page = std::fs::read_to_string(only_parquet.join("report.html")).unwrap();
+    let section = |page: &str, from: &str, to: &str| {
+        let a = page.find(from).unwrap();
+        page[a..a + page[a..].find(to).unwrap()].to_string()
+    };
+    assert_eq!(
+        parquet_page.matches("<div class=\"chart\" data-chart=").count(),
+        csv_page.matches("<div class=\"chart\" data-chart=").count()
+    );
+    let roads = |page: &str| {
+        let worst = section(page, "<h3>The worst roads</h3>", "</table>");
+        worst
+            .split("<tr><td>")
+            .skip(1)
+            .map(|r| r[..r.find('<').unwrap()].to_string())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(roads(&parquet_page), roads(&csv_page));
+    assert_eq!(roads(&csv_page).len(), 6);
     // Without ride pages: none made, none linked.
     std::fs::remove_dir_all(out.join("rides")).unwrap();
     ridelab(&["report", out.to_str().unwrap(), "--no-ride-pages"]).ok();

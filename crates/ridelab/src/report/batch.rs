@@ -1,5 +1,6 @@
 //! The report of a batch (`ridelab report RESULTS`): one self-contained HTML page from the
-//! tables `ridelab batch` writes (`runs.csv`, `deltas.csv`, and the job files under `runs/`), so
+//! tables `ridelab batch` writes (`runs.csv`, `deltas.csv` — or their Parquet forms when only
+//! those are there — and the job files under `runs/`), so
 //! a study over thousands of profiles gets a report as a single ride does.
 //!
 //! What it shows, for each vehicle: a summary first — per seat and run kind (speed × contact
@@ -54,6 +55,54 @@ impl Table {
         Ok(Table { columns, rows })
     }
 
+    /// Reads a Parquet table (a batch's `runs.parquet`): its float columns as numbers in their
+    /// shortest round-trip form (an empty cell for a missing or non-finite value), its text
+    /// columns as text; any other column type is refused, naming it.
+    #[cfg(feature = "parquet")]
+    pub fn read_parquet(path: &Path) -> Result<Self, Error> {
+        use arrow_array::Array;
+        use arrow_array::cast::AsArray;
+        use arrow_array::types::{Float32Type, Float64Type};
+        use arrow_schema::DataType;
+        use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+        let bad = |m: String| Error::data_in(path.display(), m);
+        let file = std::fs::File::open(path).map_err(|e| Error::io(path.display(), e))?;
+        let builder = ParquetRecordBatchReaderBuilder::try_new(file)
+            .map_err(|e| bad(format!("not a readable Parquet file: {e}")))?;
+        let columns: Vec<String> = builder.schema().fields().iter().map(|f| f.name().clone()).collect();
+        let reader = builder.build().map_err(|e| bad(e.to_string()))?;
+        let mut rows: Vec<Vec<String>> = Vec::new();
+        for batch in reader {
+            let batch = batch.map_err(|e| bad(e.to_string()))?;
+            let start = rows.len();
+            rows.resize(start + batch.num_rows(), vec![String::new(); columns.len()]);
+            for (c, col) in batch.columns().iter().enumerate() {
+                let cell = |i: usize, x: f64| {
+                    if col.is_null(i) || !x.is_finite() {
+                        String::new()
+                    } else {
+                        x.to_string()
+                    }
+                };
+                for i in 0..batch.num_rows() {
+                    rows[start + i][c] = match col.data_type() {
+                        DataType::Float64 => cell(i, col.as_primitive::<Float64Type>().value(i)),
+                        DataType::Float32 => cell(i, f64::from(col.as_primitive::<Float32Type>().value(i))),
+                        DataType::Utf8 => col.as_string::<i32>().value(i).to_string(),
+                        DataType::LargeUtf8 => col.as_string::<i64>().value(i).to_string(),
+                        t => {
+                            return Err(bad(format!(
+                                "column {} is {t}, not a number or text column",
+                                columns[c]
+                            )));
+                        }
+                    };
+                }
+            }
+        }
+        Ok(Table { columns, rows })
+    }
+
     /// The index of column `name`.
     pub fn column(&self, name: &str) -> Option<usize> {
         self.columns.iter().position(|c| c == name)
@@ -84,14 +133,32 @@ const REQUIRED: [&str; 5] = ["road", "vehicle", "speed_kmh", "contact", "mri_m_p
 /// Reads a batch's results from `folder` (`runs.csv`; `deltas.csv` and `runs/*.json` when there),
 /// refusing a folder without `runs.csv` or a `runs.csv` without the batch's columns.
 pub fn read_batch(folder: &Path) -> Result<BatchResults, Error> {
-    let runs_path = folder.join("runs.csv");
-    if !runs_path.is_file() {
+    let runs_path = if folder.join("runs.csv").is_file() {
+        folder.join("runs.csv")
+    } else {
+        folder.join("runs.parquet")
+    };
+    // The CSV tables, or the Parquet ones when only those are there.
+    let read = |name: &str| -> Result<Option<Table>, Error> {
+        let csv = folder.join(format!("{name}.csv"));
+        if csv.is_file() {
+            return Table::read_csv(&csv).map(Some);
+        }
+        #[cfg(feature = "parquet")]
+        {
+            let parquet = folder.join(format!("{name}.parquet"));
+            if parquet.is_file() {
+                return Table::read_parquet(&parquet).map(Some);
+            }
+        }
+        Ok(None)
+    };
+    let Some(runs) = read("runs")? else {
         return Err(Error::InvalidRequest(format!(
-            "{}: no runs.csv here; `ridelab report` reads the folder `ridelab batch --out` wrote",
+            "{}: no runs.csv or runs.parquet here; `ridelab report` reads the folder `ridelab batch --out` wrote",
             folder.display()
         )));
-    }
-    let runs = Table::read_csv(&runs_path)?;
+    };
     let missing: Vec<&str> = REQUIRED.iter().copied().filter(|c| runs.column(c).is_none()).collect();
     if !missing.is_empty() {
         return Err(Error::InvalidRequest(format!(
@@ -103,12 +170,7 @@ pub fn read_batch(folder: &Path) -> Result<BatchResults, Error> {
     if runs.rows.is_empty() {
         return Err(Error::InvalidRequest(format!("{}: no runs", runs_path.display())));
     }
-    let deltas_path = folder.join("deltas.csv");
-    let deltas = if deltas_path.is_file() {
-        Some(Table::read_csv(&deltas_path)?)
-    } else {
-        None
-    };
+    let deltas = read("deltas")?;
     // A job file's key starts with its road's and its vehicle's names, each with a hash:
     // `road [hash] | vehicle [hash] | …`.
     let mut job_files = Vec::new();
