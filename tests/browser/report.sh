@@ -74,8 +74,11 @@ if grep -Eo '(src|href)="[^"#][^"]*"' "$report" | grep -v '^href="data:' >"$out/
 fi
 profile=$(mktemp -d)
 trap 'rm -rf "$profile"' EXIT
+# The network off for the page: every host name unresolvable, every proxied request to a closed
+# port (the page must open and draw without either).
 flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking
-    --disable-component-update --disable-sync --user-data-dir="$profile" --enable-logging=stderr --v=0)
+    --disable-component-update --disable-sync --user-data-dir="$profile" --enable-logging=stderr --v=0
+    "--host-resolver-rules=MAP * ~NOTFOUND" --proxy-server=http://127.0.0.1:9)
 url="file://$(cd "$(dirname "$report")" && pwd)/$(basename "$report")"
 timeout 120 chromium "${flags[@]}" --virtual-time-budget=10000 --dump-dom "$url" >"$out/report.dom.html" 2>"$out/chromium.log"
 rendered=$(grep -o 'data-plots-rendered="[^"]*"' "$out/report.dom.html" | head -1)
