@@ -360,11 +360,11 @@ fn the_12dof_car_with_stops_run_linear_is_the_built_in_model_bit_for_bit() {
 fn every_built_in_model_with_idle_nonlinear_elements_rides_as_its_linear_model() {
     // Every built-in model with lift-off tyres and stops 0.3 m away (full-car-8dof-kumar with
     // its own lift-off tyres and 60/80 mm stops, its dampers' two rates set equal, to their mean)
-    // over a 5 mm bump: nothing leaves its
-    // linear range, so the nonlinear solver's run (the dense first-order-hold recursion) is the
-    // linear ride's (the modal recursion, accepted when it reproduces the dense matrices to
-    // 1e-10) to that tolerance of each output's peak: the two exact linear recursions' own
-    // agreement, not a modelling difference.
+    // over a 5 mm bump: nothing leaves its linear range, so the nonlinear ride stays on its
+    // linear path (`dynamics/nonlinear/idle.rs`: the linear recursion with the margins as extra
+    // outputs) and is the linear ride to 1e-12 of each output's peak. (How the solver itself
+    // rides at rest, against the same path: the unit test of the handover in
+    // `ride/nonlinear.rs`; against the dense reference: `the_modal_solver_runs_as_the_dense_reference`.)
     let bump = ridelab::road::events::Event::parse("half-sine:0.005,1.0").unwrap();
     for (name, text) in ridelab::vehicle::BUILT_IN {
         let mut text = text
@@ -415,7 +415,7 @@ fn every_built_in_model_with_idle_nonlinear_elements_rides_as_its_linear_model()
             })
             .fold(0.0f64, f64::max);
         eprintln!("{name}: idle nonlinear against linear, largest difference {worst:.2e} of each output's peak");
-        assert!(worst < 1e-10, "{name}: {worst:e}");
+        assert!(worst < 1e-12, "{name}: {worst:e}");
     }
 }
 
