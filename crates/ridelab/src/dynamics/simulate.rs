@@ -34,6 +34,14 @@ pub trait OutputSink {
     /// Called once per step, in order, with all outputs of step `k`.
     fn record(&mut self, k: usize, y: &[f64]);
 
+    /// [`Self::record`], with the road heights the step read: at steps `k − 1`, `k`, `k + 1`
+    /// (the first and the last step's own where there is none). What [`Recursion`] calls; a
+    /// sink that needs the road overrides it instead of reading the road again.
+    #[inline(always)]
+    fn record_on_road(&mut self, k: usize, y: &[f64], _road: [&[f64]; 3]) {
+        self.record(k, y);
+    }
+
     /// Whether the sink refused the last step's outputs and wants no more: read by
     /// [`Recursion::run_until`] after each step (never by [`Recursion::run`]).
     #[inline(always)]
@@ -411,7 +419,7 @@ impl Recursion {
                     for (o, yo) in io.y.iter_mut().enumerate() {
                         *yo += dot(&d.c[o * d.ns..(o + 1) * d.ns], &s);
                     }
-                    sink.record(k, &io.y);
+                    sink.record_on_road(k, &io.y, [&io.u_prev, &io.u, &io.u_next]);
                     if STOP && sink.finished() {
                         let (state, u) = if k == 0 { (&s, &io.u) } else { (&s_prev, &io.u_prev) };
                         return Some((k, physical(DVector::from_column_slice(state), u)));
@@ -571,12 +579,12 @@ impl<const P: usize, const STOP: bool, I: InputSource + ?Sized, S: OutputSink + 
             if P == 0 {
                 rec.prepare_step(k, n, input, &mut io);
                 m.output_any(&z, &mut io.y);
-                sink.record(k, &io.y);
+                sink.record_on_road(k, &io.y, [&io.u_prev, &io.u, &io.u_next]);
             } else {
                 rec.next_input(k, n, input, &mut io);
                 m.direct::<P>(&io.u, &io.udot, &mut y);
                 m.output::<P>(&z, &mut y);
-                sink.record(k, &y[..rec.ny]);
+                sink.record_on_road(k, &y[..rec.ny], [&io.u_prev, &io.u, &io.u_next]);
             }
             if STOP {
                 if sink.finished() {

@@ -208,11 +208,12 @@ where
             path: &path,
             out: &mut adapter,
             finished: false,
-            before: u0.clone(),
-            at: u0.clone(),
-            after: u0.clone(),
+            inputs: nu,
         };
-        match recursion.run_until(&mut input, &mut idle) {
+        // The recursion reads the road itself (each sample once); the solver's memo is for the
+        // solver, should it take over.
+        let mut direct = FnInput { n_steps, f: &road_at };
+        match recursion.run_until(&mut direct, &mut idle) {
             None => RunStats::default(),
             Some((0, _)) => solver.run(&s0, &mut input, &mut adapter)?,
             Some((k, s)) => solver.run_from(k - 1, &s, &mut input, &mut adapter)?,
@@ -238,34 +239,34 @@ struct Idle<'a, 'b, F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> {
     path: &'a LinearPath,
     out: &'a mut Outputs<'b, F, S>,
     finished: bool,
-    before: Vec<f64>,
-    at: Vec<f64>,
-    after: Vec<f64>,
+    /// Road heights per sample (wheels).
+    inputs: usize,
 }
 
 impl<F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> OutputSink for Idle<'_, '_, F, S> {
-    #[inline]
+    /// Not what the recursion calls ([`Self::record_on_road`]): the road read again.
     fn record(&mut self, k: usize, y: &[f64]) {
+        let (n, input_at) = (self.out.n_steps, self.out.input_at);
+        let mut road = [vec![0.0; self.inputs], vec![0.0; self.inputs], vec![0.0; self.inputs]];
+        for (r, i) in road.iter_mut().zip([k.saturating_sub(1), k, (k + 1).min(n - 1)]) {
+            input_at(i, r);
+        }
+        self.record_on_road(k, y, [&road[0], &road[1], &road[2]]);
+    }
+
+    #[inline]
+    fn record_on_road(&mut self, k: usize, y: &[f64], [before, at, after]: [&[f64]; 3]) {
         if self.finished {
             return;
         }
         let out = &mut *self.out;
         let n = out.n_steps;
-        // The road at k − 1, k, k + 1, shifted on from the last step's (the recursion records in
-        // order; at k = 0 all three are the first sample's).
-        if k > 0 {
-            std::mem::swap(&mut self.before, &mut self.at);
-            std::mem::swap(&mut self.at, &mut self.after);
-        }
-        if k + 1 < n {
-            (out.input_at)(k + 1, &mut self.after);
-        }
         // The solver classified the start itself (`Solver::start_regimes`).
         if k > 0 {
             let road = Around {
-                before: Some(&self.before),
-                at: &self.at,
-                after: (k + 1 < n).then_some(&self.after[..]),
+                before: Some(before),
+                at,
+                after: (k + 1 < n).then_some(after),
             };
             if !self.check.holds(y, road, out.dt_s) {
                 self.finished = true;
