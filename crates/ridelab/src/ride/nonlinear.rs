@@ -216,7 +216,7 @@ where
         match recursion.run_until(&mut direct, &mut idle) {
             None => RunStats::default(),
             Some((0, _)) => solver.run(&s0, &mut input, &mut adapter)?,
-            Some((k, s)) => solver.run_from(k - 1, &s, &mut input, &mut adapter)?,
+            Some((k, s)) => solver.run_from(k - 1, &s, &regimes, &mut input, &mut adapter)?,
         }
     } else {
         solver.run(&s0, &mut input, &mut adapter)?
@@ -278,8 +278,13 @@ impl<F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> OutputSink for Idle<'_, '
             let f = rate.as_ref().map_or(0.0, |r| r.held_n_s_m * self.path.rate(y, j));
             *range = (range.0.max(f), range.1.min(f));
         }
-        for series in &mut out.stop_forces_n {
-            series.push(0.0);
+        // A free stop's force, as `Outputs` writes it (a rebound stop's negated: −0).
+        let sides = out.stop_sides.iter().flatten();
+        for (series, side) in out.stop_forces_n.iter_mut().zip(sides) {
+            series.push(match side {
+                StopSide::Compression => 0.0,
+                StopSide::Rebound => -0.0,
+            });
         }
     }
 
@@ -489,9 +494,10 @@ mod tests {
     use super::*;
     use crate::dynamics::Recorder;
 
-    /// The 12-DOF car with tyres that lift off and stops 15 mm away, over 40 m of flat road and
-    /// then a class D road: at rest on the linear path, then active on the solver. Its outputs,
-    /// stop forces and events against the solver run from the start.
+    /// The 12-DOF car with damped tyres (their margins read the road's slope) that lift off and
+    /// stops 15 mm away, over 40 m of flat road and then a class D road: at rest on the linear
+    /// path, then active on the solver. Its outputs, stop forces and events against the solver
+    /// run from the start.
     #[test]
     fn the_linear_path_hands_over_to_the_solver_as_the_solver_would_have_gone_on() {
         let text = crate::vehicle::BUILT_IN
@@ -501,7 +507,7 @@ mod tests {
             .1
             .replace(
                 "stiffness_n_m = \"tyre_k\"\n",
-                "stiffness_n_m = \"tyre_k\"\nlift_off = true\n",
+                "stiffness_n_m = \"tyre_k\"\ndamping_n_s_m = 300.0\nlift_off = true\n",
             );
         let mut text = text;
         for axle in ["front", "rear"] {

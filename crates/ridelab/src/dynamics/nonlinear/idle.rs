@@ -23,10 +23,17 @@
 //! the solver takes it from there.
 //!
 //! The recursion and the solver are exact for the same core and agree to rounding; a margin
-//! evaluated in another order of the same sums can differ in its last digits, which moves a
-//! handover by a step only when an event falls within that rounding of a grid point (tests: a
-//! ride that turns active after a stretch of rest against the solver run from the start — every
-//! event and output within 1e-9).
+//! evaluated in another order of the same sums can differ in its last digits. So the solver takes
+//! over in the regimes the path held, not classifying them again: a margin the path found unspent
+//! by a rounding is then spent at the solver's first step end, and the solver locates that event
+//! (near the step's start) rather than starting in the other regime without one (tests: a ride
+//! that turns active after a stretch of rest against the solver run from the start — every event
+//! and output within 1e-9).
+//!
+//! Seen and left: at rest on a road whose first height is far from zero, the state holds that
+//! height and a rate-bounded margin (a damper table's breakpoint at zero rate) reads rounding
+//! noise of either sign, so the path ends at once and the solver chatters as it would from the
+//! start; running both relative to the starting equilibrium would make rest exactly zero.
 
 use super::{GridPoint, NonlinearSink, Pieces, RunStats, Solver};
 use crate::dynamics::simulate::InputSource;
@@ -127,13 +134,11 @@ impl Solver {
             r
         };
         let mut margins = Vec::new();
-        let mut placed = Vec::new();
         for (j, el) in self.elements.iter().enumerate() {
             let (combine, pieces) = el.law.margin_pieces(regimes[j]);
             let mut out = Vec::new();
             for (a, b, c) in pieces {
                 let (row, scale) = rows.place(row_of(j, b, c));
-                placed.push(row);
                 let rate: Vec<f64> = (0..nu).map(|i| c * self.e[(j, i)]).collect();
                 out.push(Piece {
                     row: row.unwrap_or(usize::MAX),
@@ -365,17 +370,25 @@ impl<S: NonlinearSink + ?Sized> NonlinearSink for After<'_, S> {
 }
 
 impl Solver {
-    /// Goes on from grid point `k0` in the physical state `s` over the input's steps from `k0`,
-    /// as [`Solver::run`] would from there (its regimes classified at `s`): the sink receives
-    /// steps `k0 + 1 …` (not `k0`), the events carry their times from the input's start.
+    /// Goes on from grid point `k0` in the physical state `s`, the elements in `regimes` (those
+    /// the linear path held, not classified again: a margin the path found unspent by a
+    /// rounding is then the solver's event to locate, not lost), over the input's steps from
+    /// `k0`: the sink receives steps `k0 + 1 …` (not `k0`), the events carry their times from the
+    /// input's start.
     pub fn run_from<I: InputSource + ?Sized, S: NonlinearSink + ?Sized>(
         &self,
         k0: usize,
         s: &DVector<f64>,
+        regimes: &[usize],
         input: &mut I,
         sink: &mut S,
     ) -> Result<RunStats, Error> {
-        let mut stats = self.run(s, &mut From { k0, inner: input }, &mut After { k0, inner: sink })?;
+        let mut stats = self.run_in(
+            s,
+            Some(regimes),
+            &mut From { k0, inner: input },
+            &mut After { k0, inner: sink },
+        )?;
         let t0 = k0 as f64 * self.dt_s;
         for e in &mut stats.events {
             e.time_s += t0;

@@ -1092,8 +1092,19 @@ impl Solver {
         input: &mut I,
         sink: &mut S,
     ) -> Result<RunStats, Error> {
+        self.run_in(s0, None, input, sink)
+    }
+
+    /// [`Self::run`], the elements starting in `regimes` when given (else classified at `s0`).
+    fn run_in<I: InputSource + ?Sized, S: NonlinearSink + ?Sized>(
+        &self,
+        s0: &DVector<f64>,
+        regimes: Option<&[usize]>,
+        input: &mut I,
+        sink: &mut S,
+    ) -> Result<RunStats, Error> {
         if let Some(fast) = &self.fast {
-            return fast.run(self, s0, input, sink);
+            return fast.run(self, s0, regimes, input, sink);
         }
         let mut stats = RunStats::default();
         let n = input.n_steps();
@@ -1120,13 +1131,16 @@ impl Solver {
         let mut s = s0.clone();
         let (mut e, mut v) = (DVector::zeros(ne), DVector::zeros(ne));
         self.project(&s, &u_a, &udot, &mut e, &mut v);
-        let mut regimes: Vec<usize> = (0..ne)
-            .map(|j| {
-                self.elements[j]
-                    .law
-                    .classify(self.elements[j].static_deflection_m + e[j], v[j])
-            })
-            .collect();
+        let mut regimes: Vec<usize> = match regimes {
+            Some(r) => r.to_vec(),
+            None => (0..ne)
+                .map(|j| {
+                    self.elements[j]
+                        .law
+                        .classify(self.elements[j].static_deflection_m + e[j], v[j])
+                })
+                .collect(),
+        };
         let mut f = DVector::zeros(ne);
         self.law(&regimes, e.as_slice(), v.as_slice(), f.as_mut_slice());
         sink.record(

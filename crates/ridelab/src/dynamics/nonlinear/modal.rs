@@ -574,6 +574,7 @@ impl Engine {
         &self,
         solver: &Solver,
         s0: &DVector<f64>,
+        regimes: Option<&[usize]>,
         input: &mut I,
         sink: &mut S,
     ) -> Result<RunStats, Error> {
@@ -581,6 +582,7 @@ impl Engine {
             engine: &'a Engine,
             solver: &'a Solver,
             s0: &'a DVector<f64>,
+            regimes: Option<&'a [usize]>,
             input: &'a mut I,
             sink: &'a mut S,
         }
@@ -588,13 +590,15 @@ impl Engine {
             type Output = Result<RunStats, Error>;
             #[inline(always)]
             fn with_simd<Simd: pulp::Simd>(self, _simd: Simd) -> Self::Output {
-                self.engine.run_inlined(self.solver, self.s0, self.input, self.sink)
+                self.engine
+                    .run_inlined(self.solver, self.s0, self.regimes, self.input, self.sink)
             }
         }
         pulp::Arch::new().dispatch(Dispatch {
             engine: self,
             solver,
             s0,
+            regimes,
             input,
             sink,
         })
@@ -605,6 +609,7 @@ impl Engine {
         &self,
         solver: &Solver,
         s0: &DVector<f64>,
+        start_regimes: Option<&[usize]>,
         input: &mut I,
         sink: &mut S,
     ) -> Result<RunStats, Error> {
@@ -650,12 +655,15 @@ impl Engine {
             &mut v0,
         );
         let (mut e, mut v) = (e0.as_slice().to_vec(), v0.as_slice().to_vec());
-        let mut regimes: Vec<usize> = solver
-            .elements
-            .iter()
-            .enumerate()
-            .map(|(j, el)| el.law.classify(el.static_deflection_m + e[j], v[j]))
-            .collect();
+        let mut regimes: Vec<usize> = match start_regimes {
+            Some(r) => r.to_vec(),
+            None => solver
+                .elements
+                .iter()
+                .enumerate()
+                .map(|(j, el)| el.law.classify(el.static_deflection_m + e[j], v[j]))
+                .collect(),
+        };
         let mut f = vec![0.0; ne];
         solver.law(&regimes, &e, &v, &mut f);
         sink.record(
