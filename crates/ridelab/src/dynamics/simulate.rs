@@ -119,7 +119,7 @@ pub struct Summary {
 }
 
 impl OutputSink for Summary {
-    #[inline]
+    #[inline(always)]
     fn record(&mut self, _k: usize, y: &[f64]) {
         if self.count == 0 {
             self.sum = vec![0.0; y.len()];
@@ -639,11 +639,12 @@ impl ModalRecursion {
     #[inline(always)]
     fn output<const P: usize>(&self, z: &ModalState, y: &mut [f64; P]) {
         let mut acc = [[0.0f64; P]; LANES];
-        for (q, (zr, zi)) in z.re.chunks_exact(LANES).zip(z.im.chunks_exact(LANES)).enumerate() {
+        let modes = z.re.chunks_exact(LANES).zip(z.im.chunks_exact(LANES));
+        let weights = self.c_re.chunks_exact(LANES * P).zip(self.c_im.chunks_exact(LANES * P));
+        for ((zr, zi), (cr, ci)) in modes.zip(weights) {
             for l in 0..LANES {
-                let j = q * LANES + l;
-                let cr: &[f64; P] = self.c_re[j * P..(j + 1) * P].try_into().expect("P columns");
-                let ci: &[f64; P] = self.c_im[j * P..(j + 1) * P].try_into().expect("P columns");
+                let cr = &cr[l * P..(l + 1) * P];
+                let ci = &ci[l * P..(l + 1) * P];
                 for o in 0..P {
                     acc[l][o] += cr[o] * zr[l] - ci[o] * zi[l];
                 }
@@ -695,24 +696,31 @@ impl ModalRecursion {
         }
     }
 
-    /// `z ← μ∘z + B u`.
+    /// `z ← μ∘z + B u`, four modes at a time: each mode's `μz`, then its input terms in input
+    /// order (the order of the mode-at-a-time loop, so the same bits), loaded and stored once.
     #[inline(always)]
     fn advance(&self, z: &mut ModalState, u: &[f64]) {
         let nm = self.nm;
-        let (zr, zi) = (&mut z.re[..nm], &mut z.im[..nm]);
-        let (mr, mi) = (&self.mu_re[..nm], &self.mu_im[..nm]);
-        for j in 0..nm {
-            let (r, i) = (zr[j], zi[j]);
-            zr[j] = mr[j] * r - mi[j] * i;
-            zi[j] = mr[j] * i + mi[j] * r;
-        }
-        for (k, uk) in u.iter().enumerate() {
-            let br = &self.b_re[k * nm..(k + 1) * nm];
-            let bi = &self.b_im[k * nm..(k + 1) * nm];
-            for j in 0..nm {
-                zr[j] += br[j] * uk;
-                zi[j] += bi[j] * uk;
+        let chunks = z.re.chunks_exact_mut(LANES).zip(z.im.chunks_exact_mut(LANES));
+        let mu = self.mu_re.chunks_exact(LANES).zip(self.mu_im.chunks_exact(LANES));
+        for (q, ((zr, zi), (mr, mi))) in chunks.zip(mu).enumerate() {
+            let mut nr = [0.0f64; LANES];
+            let mut ni = [0.0f64; LANES];
+            for l in 0..LANES {
+                nr[l] = mr[l] * zr[l] - mi[l] * zi[l];
+                ni[l] = mr[l] * zi[l] + mi[l] * zr[l];
             }
+            for (k, uk) in u.iter().enumerate() {
+                let at = k * nm + q * LANES;
+                let br: &[f64; LANES] = self.b_re[at..at + LANES].try_into().expect("LANES modes");
+                let bi: &[f64; LANES] = self.b_im[at..at + LANES].try_into().expect("LANES modes");
+                for l in 0..LANES {
+                    nr[l] += br[l] * uk;
+                    ni[l] += bi[l] * uk;
+                }
+            }
+            zr.copy_from_slice(&nr);
+            zi.copy_from_slice(&ni);
         }
     }
 }
