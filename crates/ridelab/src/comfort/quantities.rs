@@ -77,9 +77,21 @@ impl LinearWindow {
         }
     }
 
+    /// Samples in a full window.
+    pub(crate) fn len(&self) -> usize {
+        self.m
+    }
+
     /// Adds sample `v` and gives the mean square of the window ending at it.
     #[inline]
     pub(crate) fn push(&mut self, v: f64) -> f64 {
+        self.push_sum(v) / self.m as f64
+    }
+
+    /// Adds sample `v` and gives the sum of squares of the window ending at it (≥ 0): the mean
+    /// square times the window's length, [`Self::push`] without its division.
+    #[inline]
+    pub(crate) fn push_sum(&mut self, v: f64) -> f64 {
         let m = self.m;
         let sq = v * v;
         let leaving = if self.ring.len() < m {
@@ -105,7 +117,7 @@ impl LinearWindow {
         }
         self.pos = if self.pos + 1 == m { 0 } else { self.pos + 1 };
         self.k += 1;
-        self.sum.max(0.0) / m as f64
+        self.sum.max(0.0)
     }
 }
 

@@ -25,6 +25,7 @@ use super::quantities::{ExponentialAverage, LinearWindow};
 use super::weighting::SectionsFilter;
 use super::{AwMethod, Evaluation, Measured, OFFSET_M_S2, Options, WeightingMethod, WeightingName};
 use crate::error::Error;
+use crate::signal::larger;
 
 /// An evaluation in progress (module docs).
 #[derive(Debug, Clone)]
@@ -44,7 +45,8 @@ pub struct Stream {
     sum_squares: f64,
     sum_fourth_powers: f64,
     peak_m_s2: f64,
-    max_linear_ms: f64,
+    /// The largest sum of squares of the linear window (its mean square times its length).
+    max_linear_sum: f64,
     max_exponential_ms: f64,
     /// The weighted signal, when asked to keep it.
     weighted_m_s2: Option<Vec<f64>>,
@@ -78,7 +80,7 @@ impl Stream {
             sum_squares: 0.0,
             sum_fourth_powers: 0.0,
             peak_m_s2: 0.0,
-            max_linear_ms: 0.0,
+            max_linear_sum: 0.0,
             max_exponential_ms: 0.0,
             weighted_m_s2: keep.then(Vec::new),
         })
@@ -91,13 +93,15 @@ impl Stream {
             self.not_finite = Some((self.n, x_m_s2));
         }
         self.sum_m_s2 += x_m_s2;
-        self.largest_m_s2 = self.largest_m_s2.max(x_m_s2.abs());
+        self.largest_m_s2 = larger(self.largest_m_s2, x_m_s2.abs());
         let v = self.filter.step(x_m_s2);
         self.sum_squares += v * v;
         self.sum_fourth_powers += v.powi(4);
-        self.peak_m_s2 = self.peak_m_s2.max(v.abs());
-        self.max_linear_ms = self.max_linear_ms.max(self.linear.push(v));
-        self.max_exponential_ms = self.max_exponential_ms.max(self.exponential.push(v));
+        self.peak_m_s2 = larger(self.peak_m_s2, v.abs());
+        // The window's largest sum, divided once at the end (the same bits: division by the
+        // window's length is monotone).
+        self.max_linear_sum = larger(self.max_linear_sum, self.linear.push_sum(v));
+        self.max_exponential_ms = larger(self.max_exponential_ms, self.exponential.push(v));
         if let Some(w) = &mut self.weighted_m_s2 {
             w.push(v);
         }
@@ -155,7 +159,7 @@ impl Stream {
             aw_band_m_s2: None,
             bands: Vec::new(),
             vdv_m_s175: (self.sum_fourth_powers / fs_hz).powf(0.25),
-            mtvv_m_s2: self.max_linear_ms.sqrt(),
+            mtvv_m_s2: (self.max_linear_sum / self.linear.len() as f64).sqrt(),
             mtvv_exp_m_s2: self.max_exponential_ms.sqrt(),
             peak_m_s2: self.peak_m_s2,
             msdv_m_s15: (opt.weighting == WeightingName::Wf).then(|| (self.sum_squares / fs_hz).sqrt()),

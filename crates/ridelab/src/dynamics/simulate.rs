@@ -18,6 +18,7 @@
 use super::discretise::Discretisation;
 use super::statespace::StateSpace;
 use crate::error::Error;
+use crate::signal::{larger, smaller};
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
@@ -139,8 +140,8 @@ impl OutputSink for Summary {
             let x = y[i];
             sum[i] += x;
             sum_sq[i] += x * x;
-            min[i] = min[i].min(x);
-            max[i] = max[i].max(x);
+            min[i] = smaller(min[i], x);
+            max[i] = larger(max[i], x);
         }
     }
 }

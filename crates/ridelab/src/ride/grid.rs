@@ -4,7 +4,7 @@
 //! road points and events against the distance per step); and the road of a single-event ride.
 
 use super::request::DEFAULT_DT_S;
-use crate::dynamics::{FnInput, OutputSink, Recursion, StateSpace, Summary};
+use crate::dynamics::{InputSource, OutputSink, Recursion, StateSpace, Summary};
 use crate::error::Error;
 use crate::road::Event;
 use crate::vehicle::Vehicle;
@@ -60,20 +60,91 @@ where
         return Err(Error::InvalidRequest(format!("duration {duration_s} s must be > 0")));
     }
     let dt_s = rec.dt_s();
-    let front = vehicle.wheels.iter().map(|w| w.x_m).fold(f64::NEG_INFINITY, f64::max);
-    let offsets: Vec<f64> = vehicle.wheels.iter().map(|w| front - w.x_m).collect();
     let n_steps = (duration_s / dt_s).ceil() as usize + 1;
-    let mut input = FnInput {
-        n_steps,
-        f: |k: usize, u: &mut [f64]| {
-            let x = speed_mps * dt_s * k as f64;
-            for (wheel, (ui, offset)) in u.iter_mut().zip(&offsets).enumerate() {
-                *ui = road(x - offset, wheel);
-            }
-        },
-    };
+    let mut input = RoadSteps::new(vehicle, road, speed_mps, dt_s, n_steps);
     rec.run(&mut input, sink);
     Ok(())
+}
+
+/// Steps computed at a time by [`RoadSteps`]: 4 kB of heights per block for two wheels.
+const ROAD_BLOCK: usize = 256;
+
+/// The road heights under the wheels at the steps of a ride: at step `k` the front-most wheel is
+/// at `(v·Δt)·k` and each wheel its wheel-base offset behind. Computed a block of
+/// [`ROAD_BLOCK`] steps at a time, wheel by wheel (a tight loop the compiler inlines the road
+/// into, instead of a call per wheel and step inside the recursion), the block before kept so a
+/// reader a few steps behind (the nonlinear solver's outputs) reads each height once. The
+/// heights are those of the per-step formula bit for bit.
+pub struct RoadSteps<R> {
+    road: R,
+    offsets_m: Vec<f64>,
+    step_m: f64,
+    n_steps: usize,
+    /// The current block and the one before: first step (none before the first is computed)
+    /// and heights `[wheel][step]`.
+    blocks: [(Option<usize>, Vec<f64>); 2],
+}
+
+impl<R: Fn(f64, usize) -> f64> RoadSteps<R> {
+    /// The heights of `n_steps` steps of `dt_s` at `speed_mps` for `vehicle`'s wheels on
+    /// `road(distance_m, wheel)`, the front-most wheel starting at distance 0.
+    pub fn new(vehicle: &Vehicle, road: R, speed_mps: f64, dt_s: f64, n_steps: usize) -> Self {
+        let front = vehicle.wheels.iter().map(|w| w.x_m).fold(f64::NEG_INFINITY, f64::max);
+        let offsets_m: Vec<f64> = vehicle.wheels.iter().map(|w| front - w.x_m).collect();
+        let room = offsets_m.len() * ROAD_BLOCK;
+        RoadSteps {
+            road,
+            offsets_m,
+            step_m: speed_mps * dt_s,
+            n_steps,
+            blocks: [(None, vec![0.0; room]), (None, vec![0.0; room])],
+        }
+    }
+
+    /// Computes the block holding step `k` into the older slot, which becomes the current one.
+    #[cold]
+    fn compute(&mut self, k: usize) {
+        let first = k - k % ROAD_BLOCK;
+        self.blocks.swap(0, 1);
+        let (start, heights) = &mut self.blocks[0];
+        *start = Some(first);
+        for (wheel, (offset_m, out)) in self
+            .offsets_m
+            .iter()
+            .zip(heights.chunks_exact_mut(ROAD_BLOCK))
+            .enumerate()
+        {
+            for (i, h) in out.iter_mut().enumerate() {
+                let x_m = self.step_m * (first + i) as f64;
+                *h = (self.road)(x_m - offset_m, wheel);
+            }
+        }
+    }
+}
+
+impl<R: Fn(f64, usize) -> f64> InputSource for RoadSteps<R> {
+    fn n_steps(&self) -> usize {
+        self.n_steps
+    }
+    #[inline(always)]
+    fn fill(&mut self, k: usize, u: &mut [f64]) {
+        let block = match self
+            .blocks
+            .iter()
+            .position(|(start, _)| start.is_some_and(|s| k.wrapping_sub(s) < ROAD_BLOCK))
+        {
+            Some(b) => b,
+            None => {
+                self.compute(k);
+                0
+            }
+        };
+        let heights = &self.blocks[block].1;
+        let i = k % ROAD_BLOCK;
+        for (ui, wheel) in u.iter_mut().zip(heights.chunks_exact(ROAD_BLOCK)) {
+            *ui = wheel[i];
+        }
+    }
 }
 
 /// Keeps the series of selected outputs, evaluates the seats as their samples arrive, sums the

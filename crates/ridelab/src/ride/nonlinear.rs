@@ -11,12 +11,13 @@
 //! read the state only (`H` = 0 there). `u̇` is the central difference, as in the linear
 //! recursion, so a model whose laws stay linear gives the linear outputs.
 
+use super::grid::RoadSteps;
 use super::result::{ContactResult, DamperResult, StopResult};
 use crate::dynamics::nonlinear::{
     Around, GridPoint, IdleCheck, Law, LinearPath, NonlinearSink, Origin, Role, RunStats, Solver, StateMap, StopSide,
     from_vehicle,
 };
-use crate::dynamics::{FnInput, Method, OutputSink, Recursion, StateSpace};
+use crate::dynamics::{FnInput, InputSource, Method, OutputSink, Recursion, StateSpace};
 use crate::error::Error;
 use crate::vehicle::model::Quantity;
 use crate::vehicle::{Assembly, Target, Vehicle};
@@ -134,30 +135,11 @@ where
     let laws: Vec<Law> = elements.iter().map(|e| e.law.clone()).collect();
     let solver = Solver::new(ss, elements, dt_s)?;
     let state_map = solver.state_map(state_rows);
-    let front = vehicle.wheels.iter().map(|w| w.x_m).fold(f64::NEG_INFINITY, f64::max);
-    let offsets: Vec<f64> = vehicle.wheels.iter().map(|w| front - w.x_m).collect();
     let n_steps = (duration_s / dt_s).ceil() as usize + 1;
-    let road_at = |k: usize, u: &mut [f64]| {
-        let x = speed_mps * dt_s * k as f64;
-        for (wheel, (ui, offset)) in u.iter_mut().zip(&offsets).enumerate() {
-            *ui = road(x - offset, wheel);
-        }
-    };
     // The solver reads sample k + 1 just after the outputs of sample k read it for the road's
-    // central-difference velocity: the last samples are kept so that each is computed once.
-    let recent = RefCell::new(Recent {
-        samples: [usize::MAX; RECENT],
-        u: vec![0.0; RECENT * ss.n_inputs()],
-    });
-    let input_at = |k: usize, u: &mut [f64]| {
-        let mut recent = recent.borrow_mut();
-        let (slot, nu) = (k % RECENT, u.len());
-        if recent.samples[slot] != k {
-            road_at(k, &mut recent.u[slot * nu..(slot + 1) * nu]);
-            recent.samples[slot] = k;
-        }
-        u.copy_from_slice(&recent.u[slot * nu..(slot + 1) * nu]);
-    };
+    // central-difference velocity: the block before is kept, so each sample is computed once.
+    let steps = RefCell::new(RoadSteps::new(vehicle, &road, speed_mps, dt_s, n_steps));
+    let input_at = |k: usize, u: &mut [f64]| steps.borrow_mut().fill(k, u);
     let nu = ss.n_inputs();
     let mut u0 = vec![0.0; nu];
     input_at(0, &mut u0);
@@ -210,9 +192,9 @@ where
             finished: false,
             inputs: nu,
         };
-        // The recursion reads the road itself (each sample once); the solver's memo is for the
-        // solver, should it take over.
-        let mut direct = FnInput { n_steps, f: &road_at };
+        // The recursion reads the road itself (each sample once); the solver's blocks are for
+        // the solver, should it take over.
+        let mut direct = RoadSteps::new(vehicle, &road, speed_mps, dt_s, n_steps);
         match recursion.run_until(&mut direct, &mut idle) {
             None => RunStats::default(),
             Some((0, _)) => solver.run(&s0, &mut input, &mut adapter)?,
@@ -292,15 +274,6 @@ impl<F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> OutputSink for Idle<'_, '
         self.finished
     }
 }
-
-/// Road samples kept by [`drive`]: sample `samples[i]` in `u[i * inputs..]`.
-struct Recent {
-    samples: [usize; RECENT],
-    u: Vec<f64>,
-}
-
-/// Road samples [`drive`] keeps (the outputs read one sample ahead of the solver).
-const RECENT: usize = 4;
 
 /// The deflection rate of a damper law, `δ̇ = (DA)s + (DB₀)u + E u̇`, and its held damping.
 struct Rate {

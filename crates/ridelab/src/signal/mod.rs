@@ -5,3 +5,17 @@ pub(crate) mod fft;
 pub mod welch;
 
 pub use welch::{CrossSpectrum, welch, welch_cross};
+
+/// The larger of a running extreme `acc` (never NaN) and a sample `x`: `acc.max(x)` for every
+/// `x` (a NaN sample leaves `acc`), in one compare and select where `f64::max` adds a NaN test
+/// to each sample (the extremes of a ride's outputs are taken at every step).
+#[inline(always)]
+pub(crate) fn larger(acc: f64, x: f64) -> f64 {
+    if x > acc { x } else { acc }
+}
+
+/// The smaller of a running extreme `acc` (never NaN) and a sample `x`, as [`larger`].
+#[inline(always)]
+pub(crate) fn smaller(acc: f64, x: f64) -> f64 {
+    if x < acc { x } else { acc }
+}
