@@ -35,6 +35,7 @@
 //! explicitly.
 
 use crate::error::Error;
+use crate::signal::larger;
 
 /// Dimensionless cam parameters of an MF-Swift tyre property file.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -140,10 +141,10 @@ impl TandemCam {
         let mut best = track.to_vec();
         for (k, d) in (1..n).zip(&drop) {
             for (b, t) in best[k..].iter_mut().zip(&track[..n - k]) {
-                *b = b.max(t - d);
+                *b = larger(*b, t - d);
             }
             for (b, t) in best[..n - k].iter_mut().zip(&track[k..]) {
-                *b = b.max(t - d);
+                *b = larger(*b, t - d);
             }
         }
         best
@@ -159,7 +160,8 @@ impl TandemCam {
         let n = h.len();
         let at = |i: usize, shift_m: f64| {
             let pos = (i as f64 + shift_m / dx_m).clamp(0.0, (n - 1) as f64);
-            let j = (pos.floor() as usize).min(n.saturating_sub(2));
+            // `pos ≥ 0`: truncation is the floor, without libm's `floor` on baseline x86-64.
+            let j = (pos as usize).min(n.saturating_sub(2));
             let t = pos - j as f64;
             if n == 1 { h[0] } else { h[j] + t * (h[j + 1] - h[j]) }
         };
