@@ -257,7 +257,12 @@ impl<F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> OutputSink for Idle<'_, '
         }
         out.sink.record(k, &y[..self.path.outputs]);
         for (j, (rate, range)) in out.rates.iter().zip(&mut out.force_range_n).enumerate() {
-            let f = rate.as_ref().map_or(0.0, |r| r.held_n_s_m * self.path.rate(y, j));
+            // An element without a rate has no force on the path: its 0 taken once.
+            let f = match rate {
+                Some(r) => r.held_n_s_m * self.path.rate(y, j),
+                None if k == 0 => 0.0,
+                None => continue,
+            };
             *range = (range.0.max(f), range.1.min(f));
         }
         // A free stop's force, as `Outputs` writes it (a rebound stop's negated: −0).

@@ -17,7 +17,14 @@
 //! `a + b(δ₀ + e) + c δ̇` with `e = D s + E u` and `δ̇ = (DA) s + (DB₀) u + E u̇`; so each piece is
 //! an output of the recursion, row `b[D | E | 0] + c[DA | DB₀ | E]` (state, road, road slope)
 //! plus the constant `a + bδ₀`. Rows equal up to a factor (a strut's bump and rebound stops read
-//! its deflection with opposite signs) are one output, scaled. The recursion's road slope is the
+//! its deflection with opposite signs; a tyre's penetration is its force output over its
+//! stiffness) are one output, scaled, and a model's own output is reused (to [`SAME_ROW`]): the
+//! recursion carries as few extra outputs as the margins need, which is what an idle ride costs
+//! over the linear one. Where a margin is the *largest* of its pieces (a free stop or a lifted
+//! tyre: free while either its penetration or its force says so) the path reads only one piece,
+//! the penetration — a lower bound of the margin — and ends where that is spent: a stop the
+//! strut reaches but does not press ends the path a little early and the solver goes on from
+//! there, exact as ever, never the other way round. The recursion's road slope is the
 //! central difference; a piece at a one-sided slope `u̇±` adds `c E (u̇± − u̇_c)`. A margin that
 //! would switch to a regime of the same deviation (the solver's silent switch) ends the path too:
 //! the solver takes it from there.
@@ -39,6 +46,7 @@ use super::{GridPoint, NonlinearSink, Pieces, RunStats, Solver};
 use crate::dynamics::simulate::InputSource;
 use crate::dynamics::statespace::StateSpace;
 use crate::error::Error;
+use crate::signal::{larger, smaller};
 use nalgebra::{DMatrix, DVector};
 
 /// One affine piece of an element's margin: `constant + scale·y[row]` at the central slope,
@@ -55,44 +63,96 @@ struct Piece {
 /// outputs, for the regimes the ride starts in.
 #[derive(Debug, Clone)]
 pub struct LinearPath {
-    /// The core: the model's outputs, then the distinct margin rows, then the rate rows.
+    /// The core: the model's outputs, then the rows the margins and rates read that are not
+    /// among them.
     pub ss: StateSpace,
     /// The model's own outputs (the first rows).
     pub outputs: usize,
     /// Each element's margin: how its pieces combine, and the pieces.
     margins: Vec<(Pieces, Vec<Piece>)>,
-    /// Each element's rate row, when asked for.
-    rate_row: Vec<Option<usize>>,
+    /// Each element's rate, when asked for: its output (none: the rate is zero) and factor.
+    rate_row: Vec<Option<(Option<usize>, f64)>>,
 }
 
 impl LinearPath {
     /// Element `j`'s rate `δ̇` at the central road slope among the outputs `y` (asked for when
     /// the path was made).
     pub fn rate(&self, y: &[f64], j: usize) -> f64 {
-        self.rate_row[j].map_or(f64::NAN, |r| y[r])
+        match self.rate_row[j] {
+            None => f64::NAN,
+            Some((None, _)) => 0.0,
+            Some((Some(r), scale)) => scale * y[r],
+        }
     }
 }
 
-/// `[state | road | road slope]` rows, kept distinct up to a factor.
-#[derive(Default)]
+/// `[state | road | road slope]` rows of the recursion's outputs, kept distinct up to a factor:
+/// first the model's own outputs, then the rows the path adds.
 struct Rows {
-    rows: Vec<Vec<f64>>,
+    /// Each row divided by its first non-zero entry (`None`: a zero row), and that entry: the
+    /// recursion's output is the unit row for an added row, the row itself for a model's.
+    units: Vec<Option<(Vec<f64>, f64)>>,
+    /// How many of them are the model's own outputs.
+    own: usize,
 }
 
+/// Rows equal to this relative difference (entry by entry, of rows scaled to a leading 1) are
+/// one row: a margin read from a model's own output (a tyre's deflection from its force, `k`
+/// times it) differs from the margin's own row by the roundings of that scaling, which the
+/// path's handover to the solver absorbs as it absorbs the solver's own (module docs).
+const SAME_ROW: f64 = 1e-12;
+
 impl Rows {
-    /// The row holding `row` up to a factor, and the factor (row index `None` for a zero row).
+    /// The model's outputs `[C | D₀ | D₁]` of `ss`, as rows the path's may reuse.
+    fn of_outputs(ss: &StateSpace) -> Self {
+        let units = (0..ss.n_outputs())
+            .map(|o| {
+                let row: Vec<f64> =
+                    ss.c.row(o)
+                        .iter()
+                        .chain(ss.d0.row(o).iter())
+                        .chain(ss.d1.row(o).iter())
+                        .copied()
+                        .collect();
+                Self::unit(&row)
+            })
+            .collect();
+        Rows {
+            units,
+            own: ss.n_outputs(),
+        }
+    }
+
+    fn unit(row: &[f64]) -> Option<(Vec<f64>, f64)> {
+        let &lead = row.iter().find(|x| **x != 0.0)?;
+        Some((row.iter().map(|x| x / lead).collect(), lead))
+    }
+
+    /// The output holding `row` up to a factor, and the factor (output `None` for a zero row).
     fn place(&mut self, row: Vec<f64>) -> (Option<usize>, f64) {
-        let Some(&lead) = row.iter().find(|x| **x != 0.0) else {
+        let Some((unit, lead)) = Self::unit(&row) else {
             return (None, 0.0);
         };
-        let unit: Vec<f64> = row.iter().map(|x| x / lead).collect();
-        match self.rows.iter().position(|r| *r == unit) {
+        let same = |r: &(Vec<f64>, f64)| {
+            r.0.iter()
+                .zip(&unit)
+                .all(|(a, b)| (a - b).abs() <= SAME_ROW * a.abs().max(b.abs()).max(1.0))
+        };
+        match self.units.iter().position(|r| r.as_ref().is_some_and(same)) {
+            Some(i) if i < self.own => (Some(i), lead / self.units[i].as_ref().map_or(1.0, |r| r.1)),
             Some(i) => (Some(i), lead),
             None => {
-                self.rows.push(unit);
-                (Some(self.rows.len() - 1), lead)
+                self.units.push(Some((unit, 1.0)));
+                (Some(self.units.len() - 1), lead)
             }
         }
+    }
+
+    /// The rows added to the model's outputs.
+    fn added(&self) -> impl Iterator<Item = &Vec<f64>> {
+        self.units[self.own..]
+            .iter()
+            .map(|r| &r.as_ref().expect("added rows are non-zero").0)
     }
 }
 
@@ -125,7 +185,7 @@ impl Solver {
     /// docs).
     pub fn linear_path(&self, ss: &StateSpace, regimes: &[usize], with_rate: &[bool]) -> LinearPath {
         let (ns, nu) = (ss.n_states(), ss.n_inputs());
-        let mut rows = Rows::default();
+        let mut rows = Rows::of_outputs(ss);
         let row_of = |j: usize, b: f64, c: f64| -> Vec<f64> {
             let mut r = Vec::with_capacity(ns + 2 * nu);
             r.extend((0..ns).map(|i| b * self.d[(j, i)] + c * self.dv[(j, i)]));
@@ -135,12 +195,19 @@ impl Solver {
         };
         let mut margins = Vec::new();
         for (j, el) in self.elements.iter().enumerate() {
-            let (combine, pieces) = el.law.margin_pieces(regimes[j]);
-            let mut out = Vec::new();
+            let (combine, mut pieces) = el.law.margin_pieces(regimes[j]);
+            // The largest of several pieces is at least any one of them: the path reads one
+            // (the first that does not read the rate: a free stop's or tyre's penetration), a
+            // lower bound of the margin, and ends where it is spent (module docs).
+            if combine == Pieces::Most && pieces.len() > 1 {
+                let first = pieces.iter().position(|p| p.2 == 0.0).unwrap_or(0);
+                pieces = vec![pieces[first]];
+            }
+            let mut out: Vec<Piece> = Vec::new();
             for (a, b, c) in pieces {
                 let (row, scale) = rows.place(row_of(j, b, c));
                 let rate: Vec<f64> = (0..nu).map(|i| c * self.e[(j, i)]).collect();
-                out.push(Piece {
+                let piece = Piece {
                     row: row.unwrap_or(usize::MAX),
                     scale,
                     constant: a + b * el.static_deflection_m,
@@ -149,21 +216,30 @@ impl Solver {
                     } else {
                         Vec::new()
                     },
-                });
+                };
+                // Equal pieces (a tyre without damping: its penetration and its force) once.
+                let equal = |p: &Piece| {
+                    (p.row, p.scale.to_bits(), p.constant.to_bits())
+                        == (piece.row, piece.scale.to_bits(), piece.constant.to_bits())
+                        && p.rate == piece.rate
+                };
+                if !out.iter().any(equal) {
+                    out.push(piece);
+                }
             }
-            margins.push((combine, out));
+            margins.push(if out.len() > 1 {
+                (combine, out)
+            } else {
+                (Pieces::Least, out)
+            });
         }
-        let n_margin = rows.rows.len();
-        let mut rate_rows = Vec::new();
-        let rate_row: Vec<Option<usize>> = (0..self.elements.len())
+        let rate_row: Vec<Option<(Option<usize>, f64)>> = (0..self.elements.len())
             .map(|j| {
-                with_rate.get(j).copied().unwrap_or(false).then(|| {
-                    rate_rows.push(row_of(j, 0.0, 1.0));
-                    n_margin + rate_rows.len() - 1
-                })
+                let asked = with_rate.get(j).copied().unwrap_or(false);
+                asked.then(|| rows.place(row_of(j, 0.0, 1.0)))
             })
             .collect();
-        let all: Vec<&Vec<f64>> = rows.rows.iter().chain(&rate_rows).collect();
+        let all: Vec<&Vec<f64>> = rows.added().collect();
         let ny = ss.n_outputs();
         let total = ny + all.len();
         let stack = |own: &DMatrix<f64>, from: usize, width: usize| {
@@ -182,18 +258,11 @@ impl Solver {
         ext.d1 = stack(&ss.d1, ns + nu, nu);
         ext.output_names
             .extend((0..all.len()).map(|i| format!("element row {i}")));
-        for (_, pieces) in &mut margins {
-            for p in pieces.iter_mut() {
-                if p.row != usize::MAX {
-                    p.row += ny;
-                }
-            }
-        }
         LinearPath {
             ss: ext,
             outputs: ny,
             margins,
-            rate_row: rate_row.into_iter().map(|r| r.map(|r| ny + r)).collect(),
+            rate_row,
         }
     }
 }
@@ -276,10 +345,11 @@ impl IdleCheck {
     fn margin(&self, j: usize) -> f64 {
         let (first, end, most) = self.elements[j];
         let v = &self.value[first..end];
+        // As `f64::max`/`min` (a NaN piece is passed over) without their NaN test.
         if most {
-            v.iter().fold(f64::NEG_INFINITY, |m, x| m.max(*x))
+            v.iter().fold(f64::NEG_INFINITY, |m, x| larger(m, *x))
         } else {
-            v.iter().fold(f64::INFINITY, |m, x| m.min(*x))
+            v.iter().fold(f64::INFINITY, |m, x| smaller(m, *x))
         }
     }
 
@@ -303,12 +373,15 @@ impl IdleCheck {
     /// point `k − 1`.
     #[inline]
     pub fn holds(&mut self, y: &[f64], road: Around<'_>, dt_s: f64) -> bool {
-        let prev = road.before.unwrap_or(road.at);
-        let next = road.after.unwrap_or(road.at);
-        for i in 0..self.before.len() {
-            let central = (next[i] - prev[i]) / (2.0 * dt_s);
-            self.before[i] = (road.at[i] - prev[i]) / dt_s - central;
-            self.after[i] = (next[i] - road.at[i]) / dt_s - central;
+        // The slopes' changes only for pieces that read them (three divisions a wheel).
+        if !self.rate_pieces.is_empty() {
+            let prev = road.before.unwrap_or(road.at);
+            let next = road.after.unwrap_or(road.at);
+            for i in 0..self.before.len() {
+                let central = (next[i] - prev[i]) / (2.0 * dt_s);
+                self.before[i] = (road.at[i] - prev[i]) / dt_s - central;
+                self.after[i] = (next[i] - road.at[i]) / dt_s - central;
+            }
         }
         for (((v, c), s), &r) in self
             .value
@@ -319,11 +392,13 @@ impl IdleCheck {
         {
             *v = if r == usize::MAX { *c } else { c + s * y[r] };
         }
-        for (c, &p) in self.central.iter_mut().zip(&self.rate_pieces) {
-            *c = self.value[p];
+        if !self.rate_pieces.is_empty() {
+            for (c, &p) in self.central.iter_mut().zip(&self.rate_pieces) {
+                *c = self.value[p];
+            }
+            // The end of the step reaching the point, at that step's slope.
+            self.at_slope(false);
         }
-        // The end of the step reaching the point, at that step's slope.
-        self.at_slope(false);
         if (0..self.elements.len()).any(|j| self.margin(j) < 0.0) {
             return false;
         }
@@ -394,5 +469,102 @@ impl Solver {
             e.time_s += t0;
         }
         Ok(stats)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::nonlinear::from_vehicle;
+
+    /// The margins the linear path reads from its outputs against each law's own
+    /// ([`super::super::Law::margin`] at the deflection and rate the solver projects): equal
+    /// (to 1e-12 of the margin's scale) where the margin is the least of its pieces, a lower
+    /// bound where it is the largest (a free stop: its penetration alone), for states around
+    /// and beyond every boundary, on the 12-DOF car with damped lift-off tyres (whose
+    /// penetration the path reads from the model's tyre-force outputs, a reused row) and damped
+    /// stops 15 mm away.
+    #[test]
+    fn the_paths_margins_are_the_laws_or_a_lower_bound_of_a_free_stops() {
+        let mut text = crate::vehicle::BUILT_IN
+            .iter()
+            .find(|(n, _)| *n == "planar-12dof-iso5982")
+            .unwrap()
+            .1
+            .replace(
+                "stiffness_n_m = \"tyre_k\"\n",
+                "stiffness_n_m = \"tyre_k\"\ndamping_n_s_m = 300.0\nlift_off = true\n",
+            );
+        for axle in ["front", "rear"] {
+            text = text.replace(
+                &format!("damping_n_s_m = \"{axle}_c\"\n"),
+                &format!(
+                    "damping_n_s_m = \"{axle}_c\"\nstops = {{ compression_m = 0.015, rebound_m = 0.015, stiffness_n_m = 2e5, damping_n_s_m = 500.0 }}\n"
+                ),
+            );
+        }
+        let v = crate::vehicle::ModelDoc::parse(&text, crate::error::Origin::Text)
+            .unwrap()
+            .resolve(&crate::vehicle::SetChoice::Base)
+            .unwrap();
+        let asm = v.assemble().unwrap();
+        let ss = StateSpace::from_assembly(&asm).unwrap();
+        let (elements, _) = from_vehicle(&v, &asm);
+        let solver = Solver::new(&ss, elements, 1e-3).unwrap();
+        let (ns, nu, ne) = (ss.n_states(), ss.n_inputs(), solver.elements.len());
+        let regimes = solver
+            .start_regimes(&DVector::zeros(ns), &vec![0.0; nu], &vec![0.0; nu])
+            .0;
+        let path = solver.linear_path(&ss, &regimes, &vec![false; ne]);
+        // The tyres' penetrations are read from the tyre-force outputs: two added rows (the
+        // struts' deflections) and the tyres' two rows with their rate, no more.
+        let added = path.ss.n_outputs() - ss.n_outputs();
+        assert!(added <= 4, "{added} rows added to {} outputs", ss.n_outputs());
+        let mut check = IdleCheck::new(&path);
+        // A deterministic spread of states: each of 400 a sum of the modes' shapes scaled to
+        // reach deflections of tens of millimetres, and road heights and slopes.
+        let mut seed = 0x9e3779b97f4a7c15u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let (mut least, mut bounded) = (0, 0);
+        for _ in 0..400 {
+            let s = DVector::from_fn(ns, |_, _| 0.05 * next());
+            let u = DVector::from_fn(nu, |_, _| 0.02 * next());
+            let udot = DVector::from_fn(nu, |_, _| 0.5 * next());
+            let y = &path.ss.c * &s + &path.ss.d0 * &u + &path.ss.d1 * &udot;
+            let (mut e, mut rate) = (DVector::zeros(ne), DVector::zeros(ne));
+            solver.project(&s, &u, &udot, &mut e, &mut rate);
+            for (value, ((c, sc), r)) in check
+                .value
+                .iter_mut()
+                .zip(check.constant.iter().zip(&check.scale).zip(&check.row))
+            {
+                *value = if *r == usize::MAX { *c } else { c + sc * y[*r] };
+            }
+            for (j, el) in solver.elements.iter().enumerate() {
+                let law = el.law.margin(regimes[j], el.static_deflection_m + e[j], rate[j]);
+                let path_margin = check.margin(j);
+                let scale = 1.0 + law.abs();
+                let (combine, _) = el.law.margin_pieces(regimes[j]);
+                if combine == Pieces::Most {
+                    assert!(
+                        path_margin <= law + 1e-12 * scale,
+                        "element {j}: {path_margin} above {law}"
+                    );
+                    bounded += 1;
+                } else {
+                    assert!(
+                        (path_margin - law).abs() <= 1e-12 * scale,
+                        "element {j}: {path_margin} against {law}"
+                    );
+                    least += 1;
+                }
+            }
+        }
+        assert!(least > 0 && bounded > 0, "{least} exact, {bounded} bounded");
     }
 }
