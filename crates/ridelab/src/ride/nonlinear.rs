@@ -185,12 +185,14 @@ where
         let with_rate: Vec<bool> = adapter.rates.iter().map(Option::is_some).collect();
         let path = solver.linear_path(ss, &regimes, &with_rate);
         let recursion = Recursion::new(&path.ss, dt_s, Method::Auto)?;
+        let rated = adapter.rates.iter().any(Option::is_some);
         let mut idle = Idle {
             check: IdleCheck::new(&path),
             path: &path,
             out: &mut adapter,
             finished: false,
             inputs: nu,
+            rated,
         };
         // The recursion reads the road itself (each sample once); the solver's blocks are for
         // the solver, should it take over.
@@ -223,6 +225,8 @@ struct Idle<'a, 'b, F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> {
     finished: bool,
     /// Road heights per sample (wheels).
     inputs: usize,
+    /// Whether an element's force on the path is its damping times its rate (else all are 0).
+    rated: bool,
 }
 
 impl<F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> OutputSink for Idle<'_, '_, F, S> {
@@ -256,14 +260,16 @@ impl<F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> OutputSink for Idle<'_, '
             }
         }
         out.sink.record(k, &y[..self.path.outputs]);
-        for (j, (rate, range)) in out.rates.iter().zip(&mut out.force_range_n).enumerate() {
-            // An element without a rate has no force on the path: its 0 taken once.
-            let f = match rate {
-                Some(r) => r.held_n_s_m * self.path.rate(y, j),
-                None if k == 0 => 0.0,
-                None => continue,
-            };
-            *range = (range.0.max(f), range.1.min(f));
+        if k == 0 || self.rated {
+            for (j, (rate, range)) in out.rates.iter().zip(&mut out.force_range_n).enumerate() {
+                // An element without a rate has no force on the path: its 0 taken once.
+                let f = match rate {
+                    Some(r) => r.held_n_s_m * self.path.rate(y, j),
+                    None if k == 0 => 0.0,
+                    None => continue,
+                };
+                *range = (range.0.max(f), range.1.min(f));
+            }
         }
         // A free stop's force, as `Outputs` writes it (a rebound stop's negated: −0).
         let sides = out.stop_sides.iter().flatten();

@@ -300,6 +300,9 @@ pub struct IdleCheck {
     /// The road's slope change `u̇± − u̇_c` at each side.
     before: Vec<f64>,
     after: Vec<f64>,
+    /// When every element's margin is one piece that does not read the slope (an idle ride's
+    /// usual case): each as (constant, scale, output), checked in one pass.
+    single: Option<Vec<(f64, f64, usize)>>,
 }
 
 impl IdleCheck {
@@ -318,6 +321,7 @@ impl IdleCheck {
             central: Vec::new(),
             before: vec![0.0; nu],
             after: vec![0.0; nu],
+            single: None,
         };
         for (j, (combine, pieces)) in path.margins.iter().enumerate() {
             let first = c.constant.len();
@@ -336,6 +340,19 @@ impl IdleCheck {
             c.elements.push((first, c.constant.len(), *combine == Pieces::Most));
         }
         c.value = vec![0.0; c.constant.len()];
+        let one_each = c.elements.iter().all(|&(first, end, _)| end - first <= 1);
+        c.single = (one_each && c.rate_pieces.is_empty()).then(|| {
+            c.elements
+                .iter()
+                .filter(|&&(first, end, _)| end > first)
+                .filter(|&&(first, _, _)| c.row[first] != usize::MAX || c.constant[first] < 0.0)
+                .map(|&(first, _, _)| match c.row[first] {
+                    // A constant piece: its sign, read from any output.
+                    usize::MAX => (c.constant[first], 0.0, 0),
+                    r => (c.constant[first], c.scale[first], r),
+                })
+                .collect()
+        });
         c.central = vec![0.0; c.rate_pieces.len()];
         c
     }
@@ -373,6 +390,10 @@ impl IdleCheck {
     /// point `k − 1`.
     #[inline]
     pub fn holds(&mut self, y: &[f64], road: Around<'_>, dt_s: f64) -> bool {
+        if let Some(single) = &self.single {
+            // Every margin one piece at the central slope: the same sums, none kept.
+            return single.iter().all(|&(c, s, r)| !(c + s * y[r] < 0.0));
+        }
         // The slopes' changes only for pieces that read them (three divisions a wheel).
         if !self.rate_pieces.is_empty() {
             let prev = road.before.unwrap_or(road.at);
@@ -483,9 +504,16 @@ mod tests {
     /// bound where it is the largest (a free stop: its penetration alone), for states around
     /// and beyond every boundary, on the 12-DOF car with damped lift-off tyres (whose
     /// penetration the path reads from the model's tyre-force outputs, a reused row) and damped
-    /// stops 15 mm away.
+    /// stops 15 mm away, and with undamped tyres (every margin one piece: the check's single
+    /// pass, whose verdict must be the general one's).
     #[test]
     fn the_paths_margins_are_the_laws_or_a_lower_bound_of_a_free_stops() {
+        margins_against_the_laws(true);
+        margins_against_the_laws(false);
+    }
+
+    fn margins_against_the_laws(damped_tyres: bool) {
+        let tyre_damping = if damped_tyres { "damping_n_s_m = 300.0\n" } else { "" };
         let mut text = crate::vehicle::BUILT_IN
             .iter()
             .find(|(n, _)| *n == "planar-12dof-iso5982")
@@ -493,7 +521,7 @@ mod tests {
             .1
             .replace(
                 "stiffness_n_m = \"tyre_k\"\n",
-                "stiffness_n_m = \"tyre_k\"\ndamping_n_s_m = 300.0\nlift_off = true\n",
+                &format!("stiffness_n_m = \"tyre_k\"\n{tyre_damping}lift_off = true\n"),
             );
         for axle in ["front", "rear"] {
             text = text.replace(
@@ -521,6 +549,11 @@ mod tests {
         let added = path.ss.n_outputs() - ss.n_outputs();
         assert!(added <= 4, "{added} rows added to {} outputs", ss.n_outputs());
         let mut check = IdleCheck::new(&path);
+        assert_eq!(
+            check.single.is_some(),
+            !damped_tyres,
+            "the single pass exactly when no margin reads the slope"
+        );
         // A deterministic spread of states: each of 400 a sum of the modes' shapes scaled to
         // reach deflections of tens of millimetres, and road heights and slopes.
         let mut seed = 0x9e3779b97f4a7c15u64;
@@ -530,7 +563,7 @@ mod tests {
             seed ^= seed << 17;
             (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
         };
-        let (mut least, mut bounded) = (0, 0);
+        let (mut least, mut bounded, mut held) = (0, 0, 0);
         for _ in 0..400 {
             let s = DVector::from_fn(ns, |_, _| 0.05 * next());
             let u = DVector::from_fn(nu, |_, _| 0.02 * next());
@@ -545,7 +578,9 @@ mod tests {
             {
                 *value = if *r == usize::MAX { *c } else { c + sc * y[*r] };
             }
+            let mut all_hold = true;
             for (j, el) in solver.elements.iter().enumerate() {
+                all_hold &= !(check.margin(j) < 0.0);
                 let law = el.law.margin(regimes[j], el.static_deflection_m + e[j], rate[j]);
                 let path_margin = check.margin(j);
                 let scale = 1.0 + law.abs();
@@ -564,7 +599,18 @@ mod tests {
                     least += 1;
                 }
             }
+            // On a straight road (each side's slope the central one) the verdict is the margins'.
+            let (prev, next): (Vec<f64>, Vec<f64>) =
+                (0..nu).map(|i| (u[i] - 1e-3 * udot[i], u[i] + 1e-3 * udot[i])).unzip();
+            let road = Around {
+                before: Some(&prev),
+                at: u.as_slice(),
+                after: Some(&next),
+            };
+            assert_eq!(check.holds(y.as_slice(), road, 1e-3), all_hold);
+            held += usize::from(all_hold);
         }
         assert!(least > 0 && bounded > 0, "{least} exact, {bounded} bounded");
+        assert!(held > 0 && held < 400, "{held} of 400 states hold");
     }
 }
