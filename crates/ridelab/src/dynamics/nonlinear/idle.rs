@@ -392,7 +392,7 @@ impl IdleCheck {
     pub fn holds(&mut self, y: &[f64], road: Around<'_>, dt_s: f64) -> bool {
         if let Some(single) = &self.single {
             // Every margin one piece at the central slope: the same sums, none kept.
-            return single.iter().all(|&(c, s, r)| !(c + s * y[r] < 0.0));
+            return !single.iter().any(|&(c, s, r)| c + s * y[r] < 0.0);
         }
         // The slopes' changes only for pieces that read them (three divisions a wheel).
         if !self.rate_pieces.is_empty() {
@@ -580,7 +580,8 @@ mod tests {
             }
             let mut all_hold = true;
             for (j, el) in solver.elements.iter().enumerate() {
-                all_hold &= !(check.margin(j) < 0.0);
+                let spent = check.margin(j) < 0.0;
+                all_hold &= !spent;
                 let law = el.law.margin(regimes[j], el.static_deflection_m + e[j], rate[j]);
                 let path_margin = check.margin(j);
                 let scale = 1.0 + law.abs();
