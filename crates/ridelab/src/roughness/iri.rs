@@ -249,7 +249,36 @@ pub fn rectified_slope(filter: &QuarterCarFilter, y: &[f64], dx_m: f64) -> Resul
 /// IRI (m/km) of a track per segment of `segment_m` (the last may be shorter), the filter state
 /// carried across segments. Segments start at the profile's first distance.
 pub fn iri_segments(y: &[f64], start_m: f64, dx_m: f64, segment_m: f64) -> Result<Vec<SegmentIndex>, Error> {
-    Ok(segment_values(&QuarterCarFilter::GOLDEN_CAR, y, start_m, dx_m, segment_m, false)?.0)
+    let [(segments, _)] = segment_values(&QuarterCarFilter::GOLDEN_CAR, [y], start_m, dx_m, segment_m, false)?;
+    Ok(segments)
+}
+
+/// [`iri_segments`] of two tracks of one profile (the left and right wheel paths), their filters
+/// advanced together: each track's values are those of its own pass bit for bit, the two
+/// independent chains of multiplies and adds interleaved in one loop.
+pub fn iri_segments_of_two(
+    left: &[f64],
+    right: &[f64],
+    start_m: f64,
+    dx_m: f64,
+    segment_m: f64,
+) -> Result<[Vec<SegmentIndex>; 2], Error> {
+    if left.len() != right.len() {
+        return Err(Error::InvalidRequest(format!(
+            "the two tracks have {} and {} points: an IRI of two tracks needs them of one profile",
+            left.len(),
+            right.len()
+        )));
+    }
+    let [(l, _), (r, _)] = segment_values(
+        &QuarterCarFilter::GOLDEN_CAR,
+        [left, right],
+        start_m,
+        dx_m,
+        segment_m,
+        false,
+    )?;
+    Ok([l, r])
 }
 
 /// Checks a segment length for a profile of `n` points every `dx_m` and returns the samples per
@@ -276,19 +305,29 @@ pub(crate) fn check_segment(n: usize, dx_m: f64, segment_m: f64) -> Result<usize
 
 /// The index per segment and over the whole track, from one pass of the filter: the whole
 /// track's sum runs next to the segments' (as `roughness/stream.rs` keeps it), the same
-/// additions in the same order as a second pass with one segment would make.
-fn segment_values(
+/// additions in the same order as a second pass with one segment would make. `N` tracks of
+/// one length are filtered together (their chains interleave; each track's sums are its own
+/// pass's).
+fn segment_values<const N: usize>(
     filter: &QuarterCarFilter,
-    y: &[f64],
+    tracks: [&[f64]; N],
     start_m: f64,
     dx_m: f64,
     segment_m: f64,
     rms: bool,
-) -> Result<(Vec<SegmentIndex>, SegmentIndex), Error> {
-    let per = check_segment(y.len(), dx_m, segment_m)?;
-    let length = (y.len() - 1) as f64 * dx_m;
-    let mut rs = RectifiedSlopes::new(filter, y, dx_m)?;
-    let total = rs.count_total();
+) -> Result<[(Vec<SegmentIndex>, SegmentIndex); N], Error> {
+    let n = tracks.first().map_or(0, |y| y.len());
+    debug_assert!(tracks.iter().all(|y| y.len() == n), "tracks of one length");
+    let per = check_segment(n, dx_m, segment_m)?;
+    let length = (n - 1) as f64 * dx_m;
+    let mut rs: [RectifiedSlopes; N] = {
+        let mut made = Vec::with_capacity(N);
+        for y in tracks {
+            made.push(RectifiedSlopes::new(filter, y, dx_m)?);
+        }
+        made.try_into().ok().expect("N filters")
+    };
+    let total = rs[0].count_total();
     let index = |from: usize, len: usize, sum: f64| -> Result<SegmentIndex, Error> {
         let mean = sum / len as f64;
         if !mean.is_finite() {
@@ -303,22 +342,31 @@ fn segment_values(
             value_m_per_km: 1000.0 * if rms { mean.sqrt() } else { mean },
         })
     };
-    let mut out = Vec::with_capacity(total.div_ceil(per));
-    let mut all = 0.0;
+    let mut out: [Vec<SegmentIndex>; N] = std::array::from_fn(|_| Vec::with_capacity(total.div_ceil(per)));
+    let mut all = [0.0; N];
     let mut done = 0;
     while done < total {
         let len = per.min(total - done);
-        let mut acc = 0.0;
-        for r in rs.by_ref().take(len) {
-            let v = if rms { r * r } else { r };
-            acc += v;
-            all += v;
+        let mut acc = [0.0; N];
+        for _ in 0..len {
+            for t in 0..N {
+                // Every filter yields `total` values: `len` more are there.
+                let r = rs[t].next().unwrap_or(f64::NAN);
+                let v = if rms { r * r } else { r };
+                acc[t] += v;
+                all[t] += v;
+            }
         }
-        out.push(index(done, len, acc)?);
+        for t in 0..N {
+            out[t].push(index(done, len, acc[t])?);
+        }
         done += len;
     }
-    let overall = index(0, total, all)?;
-    Ok((out, overall))
+    let mut result = Vec::with_capacity(N);
+    for (segments, sum) in out.into_iter().zip(all) {
+        result.push((segments, index(0, total, sum)?));
+    }
+    Ok(result.try_into().expect("N tracks"))
 }
 
 /// Roughness of one segment of a profile.
@@ -393,20 +441,29 @@ pub const IN_PER_MI_PER_M_PER_KM: f64 = 63.36;
 pub fn roughness(profile: &Profile, segment_m: f64) -> Result<(Vec<Roughness>, Roughness), Error> {
     let dx = profile.spacing_m;
     let x0 = profile.start_m;
-    let run = |f: &QuarterCarFilter, y: &[f64], rms: bool| segment_values(f, y, x0, dx, segment_m, rms);
-    let (left, left_all) = run(&QuarterCarFilter::GOLDEN_CAR, &profile.left_m, false)?;
-    let right = profile
-        .right_m
-        .as_ref()
-        .map(|r| run(&QuarterCarFilter::GOLDEN_CAR, r, false))
-        .transpose()?;
-    let (half, half_all) = run(&QuarterCarFilter::GOLDEN_CAR, &profile.centre_m(), false)?;
-    let (rn_l, rn_l_all) = run(&QuarterCarFilter::RIDE_NUMBER, &profile.left_m, true)?;
-    let rn_r = profile
-        .right_m
-        .as_ref()
-        .map(|r| run(&QuarterCarFilter::RIDE_NUMBER, r, true))
-        .transpose()?;
+    // The two wheel paths' filters advanced together (`segment_values`).
+    let run = |f: &QuarterCarFilter, rms: bool| -> Result<_, Error> {
+        Ok(match &profile.right_m {
+            Some(r) => {
+                let [left, right] = segment_values(f, [&profile.left_m, r], x0, dx, segment_m, rms)?;
+                (left, Some(right))
+            }
+            None => {
+                let [left] = segment_values(f, [&profile.left_m], x0, dx, segment_m, rms)?;
+                (left, None)
+            }
+        })
+    };
+    let ((left, left_all), right) = run(&QuarterCarFilter::GOLDEN_CAR, false)?;
+    let [(half, half_all)] = segment_values(
+        &QuarterCarFilter::GOLDEN_CAR,
+        [&profile.centre_m()],
+        x0,
+        dx,
+        segment_m,
+        false,
+    )?;
+    let ((rn_l, rn_l_all), rn_r) = run(&QuarterCarFilter::RIDE_NUMBER, true)?;
     let segments = (0..left.len())
         .map(|j| {
             combine(
@@ -479,5 +536,40 @@ mod tests {
                 "{len} points at {dx} m: {worst:e} against r.m.s. {rms:e}"
             );
         }
+    }
+
+    /// Two tracks filtered together give each track's own pass bit for bit (per segment and
+    /// over the whole track, odd and even lengths, a last short segment); tracks of different
+    /// lengths are refused.
+    #[test]
+    fn two_tracks_together_are_each_tracks_own_pass() {
+        let mut state = 11u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        let (mut a, mut b) = (0.0, 0.0);
+        let (left, right): (Vec<f64>, Vec<f64>) = (0..8_001)
+            .map(|_| {
+                a += 0.003 * next();
+                b += 0.002 * next();
+                (a, b)
+            })
+            .unzip();
+        for (len, dx, seg) in [(8_001, 0.025, 20.0), (8_000, 0.025, 33.3), (6_001, 0.05, 100.0)] {
+            let (l, r) = (&left[..len], &right[..len]);
+            let [tl, tr] = iri_segments_of_two(l, r, 5.0, dx, seg).unwrap();
+            assert_eq!(tl, iri_segments(l, 5.0, dx, seg).unwrap());
+            assert_eq!(tr, iri_segments(r, 5.0, dx, seg).unwrap());
+            for rms in [false, true] {
+                let [pl, pr] = segment_values(&QuarterCarFilter::RIDE_NUMBER, [l, r], 5.0, dx, seg, rms).unwrap();
+                let [ol] = segment_values(&QuarterCarFilter::RIDE_NUMBER, [l], 5.0, dx, seg, rms).unwrap();
+                let [or] = segment_values(&QuarterCarFilter::RIDE_NUMBER, [r], 5.0, dx, seg, rms).unwrap();
+                assert_eq!((pl, pr), (ol, or));
+            }
+        }
+        assert!(iri_segments_of_two(&left, &right[1..], 0.0, 0.025, 20.0).is_err());
     }
 }
