@@ -22,11 +22,12 @@ use crate::road::contact::Contact;
 use crate::road::read::{LengthUnit, OptionSpelling, ReadOptions};
 use crate::road::source::RoadSource;
 use crate::road::synth::RoadSpec;
-use crate::vehicle::{SetChoice, load};
+use crate::vehicle::{ModelDoc, SetChoice, Vehicle, load};
 #[cfg(feature = "rayon")]
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// A batch manifest (TOML). Paths are relative to the manifest's folder.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -555,9 +556,44 @@ pub struct JobRides {
 }
 
 /// Drives job `job` at every speed with every contact model of `m`, recording `record`.
-fn ride_job(job: &Job, m: &Manifest, record: crate::ride::Record) -> Result<JobRides, Error> {
+/// A batch's vehicles, each read once and resolved once per set choice, shared by its jobs and
+/// threads (a study of 1600 roads read and resolved its one vehicle 4800 times: 3 % of its time).
+#[derive(Debug, Default)]
+struct Vehicles {
+    resolved: std::sync::Mutex<std::collections::HashMap<(String, String), Arc<Vehicle>>>,
+    docs: std::sync::Mutex<std::collections::HashMap<String, Arc<ModelDoc>>>,
+}
+
+impl Vehicles {
+    /// The vehicle `reference` resolved for `choice`.
+    fn get(&self, reference: &str, choice: &SetChoice) -> Result<Arc<Vehicle>, Error> {
+        let key = (reference.to_string(), format!("{choice:?}"));
+        if let Some(v) = self.resolved.lock().map_err(|_| poisoned())?.get(&key) {
+            return Ok(v.clone());
+        }
+        let doc = {
+            let mut docs = self.docs.lock().map_err(|_| poisoned())?;
+            match docs.get(reference) {
+                Some(d) => d.clone(),
+                None => {
+                    let d = Arc::new(load(reference)?);
+                    docs.insert(reference.to_string(), d.clone());
+                    d
+                }
+            }
+        };
+        let v = Arc::new(doc.resolve(choice)?);
+        self.resolved.lock().map_err(|_| poisoned())?.insert(key, v.clone());
+        Ok(v)
+    }
+}
+
+fn poisoned() -> Error {
+    Error::InvalidRequest("batch: a thread failed while reading a vehicle".into())
+}
+
+fn ride_job(job: &Job, m: &Manifest, vehicles: &Vehicles, record: crate::ride::Record) -> Result<JobRides, Error> {
     let (profile, warnings) = load_road(&job.road, &m.read_options()?)?;
-    let doc = load(&job.vehicle)?;
     let contacts: Vec<Contact> = m.contacts.iter().map(|c| Contact::parse(c)).collect::<Result<_, _>>()?;
     let mut rides = Vec::new();
     let mut first = None;
@@ -567,7 +603,7 @@ fn ride_job(job: &Job, m: &Manifest, record: crate::ride::Record) -> Result<JobR
         } else {
             SetChoice::Named(m.set.clone())
         };
-        let v = doc.resolve(&choice)?;
+        let v = vehicles.get(&job.vehicle, &choice)?;
         for c in &contacts {
             let mut request = Request::new(&v, &profile, speed)
                 .contact(*c)
@@ -577,7 +613,7 @@ fn ride_job(job: &Job, m: &Manifest, record: crate::ride::Record) -> Result<JobR
             request.segment_m = m.segment_m;
             rides.push(crate::ride::run(&request)?);
         }
-        first.get_or_insert(v);
+        first.get_or_insert_with(|| Vehicle::clone(&v));
     }
     let vehicle = first.ok_or_else(|| Error::InvalidRequest("batch: a manifest without speeds".into()))?;
     Ok(JobRides {
@@ -647,8 +683,8 @@ fn job_rows(job: &Job, m: &Manifest, done: &JobRides) -> Result<(Rows, Rows), Er
     Ok((runs, segments))
 }
 
-fn run_job(job: &Job, key: &str, m: &Manifest) -> Result<JobFile, Error> {
-    let done = ride_job(job, m, crate::ride::Record::Summary)?;
+fn run_job(job: &Job, key: &str, m: &Manifest, vehicles: &Vehicles) -> Result<JobFile, Error> {
+    let done = ride_job(job, m, vehicles, crate::ride::Record::Summary)?;
     let (runs, segments) = job_rows(job, m, &done)?;
     Ok(JobFile {
         key: key.to_string(),
@@ -860,6 +896,8 @@ pub struct Batch {
     base: PathBuf,
     jobs: Vec<Job>,
     out_dir: PathBuf,
+    /// The vehicles read for the jobs run in this process.
+    vehicles: Arc<Vehicles>,
 }
 
 impl Batch {
@@ -879,6 +917,7 @@ impl Batch {
             base: base.to_path_buf(),
             jobs,
             out_dir: out_dir.to_path_buf(),
+            vehicles: Arc::default(),
         })
     }
 
@@ -979,7 +1018,7 @@ impl Batch {
                 path.display()
             )));
         }
-        let done = ride_job(job, &self.manifest, crate::ride::Record::Series)?;
+        let done = ride_job(job, &self.manifest, &self.vehicles, crate::ride::Record::Series)?;
         let (runs, segments) = job_rows(job, &self.manifest, &done)?;
         let as_value = |rows: &Rows| {
             serde_json::Value::Array(
@@ -1012,7 +1051,7 @@ impl Batch {
         let job = self.jobs.get(index).ok_or_else(|| {
             Error::InvalidRequest(format!("batch job {index}: the manifest has {} jobs", self.jobs.len()))
         })?;
-        let file = run_job(job, key, &self.manifest).unwrap_or_else(|e| JobFile {
+        let file = run_job(job, key, &self.manifest, &self.vehicles).unwrap_or_else(|e| JobFile {
             key: key.to_string(),
             runs: Vec::new(),
             segments: Vec::new(),
