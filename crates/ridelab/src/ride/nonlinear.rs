@@ -184,7 +184,10 @@ where
     let stats = if idle && linear_path {
         let with_rate: Vec<bool> = adapter.rates.iter().map(Option::is_some).collect();
         let path = solver.linear_path(ss, &regimes, &with_rate);
-        let recursion = Recursion::new(&path.ss, dt_s, Method::Auto)?;
+        // Prepared once per core, regimes and step for all the rides that start alike (a
+        // study's), as the linear rides' recursions are.
+        let prepared = crate::dynamics::RecursionCache::global().get(&path.ss, dt_s, Method::Auto)?;
+        let recursion = &prepared.recursion;
         let rated = adapter.rates.iter().any(Option::is_some);
         let mut idle = Idle {
             check: IdleCheck::new(&path),
