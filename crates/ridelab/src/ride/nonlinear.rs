@@ -17,7 +17,7 @@ use crate::dynamics::nonlinear::{
     Around, GridPoint, IdleCheck, Law, LinearPath, NonlinearSink, Origin, Role, RunStats, Solver, StateMap, StopSide,
     from_vehicle,
 };
-use crate::dynamics::{FnInput, InputSource, Method, OutputSink, Recursion, StateSpace};
+use crate::dynamics::{FnInput, InputSource, Method, OutputSink, StateSpace};
 use crate::error::Error;
 use crate::vehicle::model::Quantity;
 use crate::vehicle::{Assembly, Target, Vehicle};
