@@ -71,7 +71,7 @@ const ROAD_BLOCK: usize = 256;
 
 /// The road heights under the wheels at the steps of a ride: at step `k` the front-most wheel is
 /// at `(v·Δt)·k` and each wheel its wheel-base offset behind. Computed a block of
-/// [`ROAD_BLOCK`] steps at a time, wheel by wheel (a tight loop the compiler inlines the road
+/// `ROAD_BLOCK` (256) steps at a time, wheel by wheel (a tight loop the compiler inlines the road
 /// into, instead of a call per wheel and step inside the recursion), the block before kept so a
 /// reader a few steps behind (the nonlinear solver's outputs) reads each height once. The
 /// heights are those of the per-step formula bit for bit.
