@@ -80,10 +80,13 @@ pub struct RoadSteps<R> {
     offsets_m: Vec<f64>,
     step_m: f64,
     n_steps: usize,
-    /// The current block and the one before: first step (none before the first is computed)
-    /// and heights `[wheel][step]`.
-    blocks: [(Option<usize>, Vec<f64>); 2],
+    /// The current block and the one before: its steps `[first, first + len)` (none before
+    /// the first is computed) and heights `[wheel][step]`.
+    blocks: [(Option<Steps>, Vec<f64>); 2],
 }
+
+/// A block's steps: the first and how many.
+type Steps = (usize, usize);
 
 impl<R: Fn(f64, usize) -> f64> RoadSteps<R> {
     /// The heights of `n_steps` steps of `dt_s` at `speed_mps` for `vehicle`'s wheels on
@@ -101,20 +104,22 @@ impl<R: Fn(f64, usize) -> f64> RoadSteps<R> {
         }
     }
 
-    /// Computes the block holding step `k` into the older slot, which becomes the current one.
+    /// Computes the block holding step `k` into the older slot, which becomes the current one:
+    /// the ride's steps only (the road is not asked beyond the last step, nor `k` refused).
     #[cold]
     fn compute(&mut self, k: usize) {
         let first = k - k % ROAD_BLOCK;
+        let len = ROAD_BLOCK.min(self.n_steps.max(k + 1) - first);
         self.blocks.swap(0, 1);
-        let (start, heights) = &mut self.blocks[0];
-        *start = Some(first);
+        let (steps, heights) = &mut self.blocks[0];
+        *steps = Some((first, len));
         for (wheel, (offset_m, out)) in self
             .offsets_m
             .iter()
             .zip(heights.chunks_exact_mut(ROAD_BLOCK))
             .enumerate()
         {
-            for (i, h) in out.iter_mut().enumerate() {
+            for (i, h) in out[..len].iter_mut().enumerate() {
                 let x_m = self.step_m * (first + i) as f64;
                 *h = (self.road)(x_m - offset_m, wheel);
             }
@@ -131,7 +136,7 @@ impl<R: Fn(f64, usize) -> f64> InputSource for RoadSteps<R> {
         let block = match self
             .blocks
             .iter()
-            .position(|(start, _)| start.is_some_and(|s| k.wrapping_sub(s) < ROAD_BLOCK))
+            .position(|(steps, _)| steps.is_some_and(|(first, len)| k.wrapping_sub(first) < len))
         {
             Some(b) => b,
             None => {
@@ -348,4 +353,49 @@ pub fn event_profile(event: &Event, vehicle: &Vehicle, settings: &RideSettings) 
     )?;
     let z: Vec<f64> = (0..n).map(|i| event.height_m(i as f64 * dx - start)).collect();
     crate::road::Profile::pair(0.0, dx, z.clone(), z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::cell::Cell;
+
+    /// The heights of `RoadSteps` are the per-step formula's bit for bit, for a reader that reads
+    /// in order, steps back within and across a block, jumps ahead, and reads the last step; the
+    /// road is never asked beyond the ride's last step.
+    #[test]
+    fn road_steps_are_the_per_step_heights_and_stop_at_the_ride() {
+        let v = crate::vehicle::load("planar-12dof-iso5982")
+            .unwrap()
+            .resolve(&crate::vehicle::SetChoice::Base)
+            .unwrap();
+        let (speed_mps, dt_s, n_steps) = (25.0, 1e-3, 700);
+        let furthest = Cell::new(f64::NEG_INFINITY);
+        let road = |x: f64, wheel: usize| {
+            furthest.set(furthest.get().max(x));
+            (0.7 * x).sin() + wheel as f64
+        };
+        let front = v.wheels.iter().map(|w| w.x_m).fold(f64::NEG_INFINITY, f64::max);
+        let expected = |k: usize| -> Vec<f64> {
+            let x = speed_mps * dt_s * k as f64;
+            v.wheels
+                .iter()
+                .enumerate()
+                .map(|(i, w)| road(x - (front - w.x_m), i))
+                .collect()
+        };
+        let mut steps = RoadSteps::new(&v, road, speed_mps, dt_s, n_steps);
+        let mut u = vec![0.0; v.wheels.len()];
+        let order = (0..n_steps).chain([255, 256, 3, 511, 512, 699, 0, 600, 257, 699]);
+        for k in order {
+            steps.fill(k, &mut u);
+            let want = expected(k);
+            assert!(u.iter().zip(&want).all(|(a, b)| a.to_bits() == b.to_bits()), "step {k}");
+        }
+        assert_eq!(
+            furthest.get(),
+            speed_mps * dt_s * (n_steps - 1) as f64,
+            "the road read to the last step only"
+        );
+    }
 }

@@ -317,7 +317,12 @@ fn segment_values<const N: usize>(
     rms: bool,
 ) -> Result<[(Vec<SegmentIndex>, SegmentIndex); N], Error> {
     let n = tracks.first().map_or(0, |y| y.len());
-    debug_assert!(tracks.iter().all(|y| y.len() == n), "tracks of one length");
+    if let Some(y) = tracks.iter().find(|y| y.len() != n) {
+        return Err(Error::InvalidRequest(format!(
+            "tracks of {n} and {} points: the tracks of one profile must have one length",
+            y.len()
+        )));
+    }
     let per = check_segment(n, dx_m, segment_m)?;
     let length = (n - 1) as f64 * dx_m;
     let mut rs: [RectifiedSlopes; N] = {
@@ -571,5 +576,7 @@ mod tests {
             }
         }
         assert!(iri_segments_of_two(&left, &right[1..], 0.0, 0.025, 20.0).is_err());
+        let filter = QuarterCarFilter::RIDE_NUMBER;
+        assert!(segment_values(&filter, [&left[..], &right[1..]], 0.0, 0.025, 20.0, true).is_err());
     }
 }

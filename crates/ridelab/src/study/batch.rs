@@ -556,35 +556,47 @@ pub struct JobRides {
 }
 
 /// Drives job `job` at every speed with every contact model of `m`, recording `record`.
-/// A batch's vehicles, each read once and resolved once per set choice, shared by its jobs and
-/// threads (a study of 1600 roads read and resolved its one vehicle 4800 times: 3 % of its time).
+/// A batch's vehicles, each resolved once per model text and set choice, shared by its jobs and
+/// threads (a study of 1600 roads read and resolved its one vehicle 4800 times: 3 % of its
+/// time). Keyed by the model's text as read for the job, so an edited file is read anew (as
+/// the job's key, which hashes it, expects) by a batch handle that lives on (a Dask worker's).
 #[derive(Debug, Default)]
 struct Vehicles {
-    resolved: std::sync::Mutex<std::collections::HashMap<(String, String), Arc<Vehicle>>>,
-    docs: std::sync::Mutex<std::collections::HashMap<String, Arc<ModelDoc>>>,
+    resolved: std::sync::Mutex<std::collections::HashMap<(String, String, String), Arc<Vehicle>>>,
 }
 
 impl Vehicles {
     /// The vehicle `reference` resolved for `choice`.
     fn get(&self, reference: &str, choice: &SetChoice) -> Result<Arc<Vehicle>, Error> {
-        let key = (reference.to_string(), format!("{choice:?}"));
-        if let Some(v) = self.resolved.lock().map_err(|_| poisoned())?.get(&key) {
-            return Ok(v.clone());
-        }
-        let doc = {
-            let mut docs = self.docs.lock().map_err(|_| poisoned())?;
-            match docs.get(reference) {
-                Some(d) => d.clone(),
-                None => {
-                    let d = Arc::new(load(reference)?);
-                    docs.insert(reference.to_string(), d.clone());
-                    d
+        let built_in = crate::vehicle::BUILT_IN.iter().find(|(name, _)| *name == reference);
+        let (text, origin) = match built_in {
+            Some((name, text)) => ((*text).to_string(), crate::error::Origin::BuiltIn((*name).to_string())),
+            // Not a built-in model: the file as it is now, or `load`'s own refusal.
+            None => match std::fs::read_to_string(reference) {
+                Ok(text) => (text, crate::error::Origin::File(reference.to_string())),
+                Err(_) => {
+                    return Err(load(reference).err().map_or_else(
+                        || Error::InvalidRequest(format!("vehicle '{reference}' cannot be read")),
+                        Error::from,
+                    ));
                 }
-            }
+            },
         };
-        let v = Arc::new(doc.resolve(choice)?);
-        self.resolved.lock().map_err(|_| poisoned())?.insert(key, v.clone());
-        Ok(v)
+        let key = (reference.to_string(), text, format!("{choice:?}"));
+        let cached = self.resolved.lock().map_err(|_| poisoned())?.get(&key).cloned();
+        if let Some(v) = cached {
+            return Ok(v);
+        }
+        // Read and resolved outside the lock: threads that meet a new vehicle at once each do
+        // it, and keep the first.
+        let v = Arc::new(ModelDoc::parse(&key.1, origin)?.resolve(choice)?);
+        Ok(self
+            .resolved
+            .lock()
+            .map_err(|_| poisoned())?
+            .entry(key)
+            .or_insert(v)
+            .clone())
     }
 }
 
@@ -1162,6 +1174,54 @@ pub fn run_batch(
 mod tests {
     use super::*;
     use serde_json::json;
+
+    /// A batch's vehicles are read once per model text: the same file gives the vehicle
+    /// resolved before, an edited one (a batch handle kept by a Dask worker between runs) is
+    /// read anew, and a built-in name or a missing file as `load` gives them.
+    #[test]
+    fn a_batchs_vehicles_follow_an_edited_file() {
+        let dir = std::env::temp_dir().join(format!("ridelab-vehicles-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("car.toml");
+        let text = crate::vehicle::BUILT_IN
+            .iter()
+            .find(|(n, _)| *n == "golden-car")
+            .unwrap()
+            .1;
+        std::fs::write(&file, text).unwrap();
+        let reference = file.to_str().unwrap();
+        let vehicles = Vehicles::default();
+        let choice = SetChoice::Base;
+        let first = vehicles.get(reference, &choice).unwrap();
+        assert!(
+            Arc::ptr_eq(&first, &vehicles.get(reference, &choice).unwrap()),
+            "read once"
+        );
+        let heavier = text.replacen("sprung_mass = 250.0", "sprung_mass = 300.0", 1);
+        assert_ne!(heavier, text, "the edit changes the model");
+        std::fs::write(&file, &heavier).unwrap();
+        let edited = vehicles.get(reference, &choice).unwrap();
+        let fresh = crate::vehicle::load(reference).unwrap().resolve(&choice).unwrap();
+        assert_eq!(
+            format!("{:?}", *edited),
+            format!("{fresh:?}"),
+            "the edited file, read anew"
+        );
+        assert_ne!(format!("{:?}", *edited), format!("{:?}", *first));
+        assert_eq!(
+            format!("{:?}", *vehicles.get("golden-car", &choice).unwrap()),
+            format!(
+                "{:?}",
+                crate::vehicle::load("golden-car").unwrap().resolve(&choice).unwrap()
+            )
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+        let missing = vehicles.get(reference, &choice).unwrap_err().to_string();
+        assert!(
+            missing.contains("neither a built-in model nor an existing file"),
+            "{missing}"
+        );
+    }
 
     #[test]
     fn first_difference_names_the_first_value_beyond_the_tolerance() {

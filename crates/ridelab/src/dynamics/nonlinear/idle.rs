@@ -148,6 +148,12 @@ impl Rows {
         }
     }
 
+    /// `row` as an output of its own, as it is (not divided by its lead).
+    fn add(&mut self, row: Vec<f64>) -> (Option<usize>, f64) {
+        self.units.push(Some((row, 1.0)));
+        (Some(self.units.len() - 1), 1.0)
+    }
+
     /// The rows added to the model's outputs.
     fn added(&self) -> impl Iterator<Item = &Vec<f64>> {
         self.units[self.own..]
@@ -233,10 +239,12 @@ impl Solver {
                 (Pieces::Least, out)
             });
         }
+        // Each rate asked for is an output row of its own, as it is (a damper's force on the
+        // path is its damping times exactly this output, as before rows were shared).
         let rate_row: Vec<Option<(Option<usize>, f64)>> = (0..self.elements.len())
             .map(|j| {
                 let asked = with_rate.get(j).copied().unwrap_or(false);
-                asked.then(|| rows.place(row_of(j, 0.0, 1.0)))
+                asked.then(|| rows.add(row_of(j, 0.0, 1.0)))
             })
             .collect();
         let all: Vec<&Vec<f64>> = rows.added().collect();
@@ -543,11 +551,12 @@ mod tests {
         let regimes = solver
             .start_regimes(&DVector::zeros(ns), &vec![0.0; nu], &vec![0.0; nu])
             .0;
-        let path = solver.linear_path(&ss, &regimes, &vec![false; ne]);
+        let path = solver.linear_path(&ss, &regimes, &vec![true; ne]);
         // The tyres' penetrations are read from the tyre-force outputs: two added rows (the
         // struts' deflections) and the tyres' two rows with their rate, no more.
-        let added = path.ss.n_outputs() - ss.n_outputs();
-        assert!(added <= 4, "{added} rows added to {} outputs", ss.n_outputs());
+        // (and each rate asked for, a row of its own).
+        let added = path.ss.n_outputs() - ss.n_outputs() - ne;
+        assert!(added <= 4, "{added} margin rows added to {} outputs", ss.n_outputs());
         let mut check = IdleCheck::new(&path);
         assert_eq!(
             check.single.is_some(),
@@ -580,6 +589,12 @@ mod tests {
             }
             let mut all_hold = true;
             for (j, el) in solver.elements.iter().enumerate() {
+                let r = path.rate(y.as_slice(), j);
+                assert!(
+                    (r - rate[j]).abs() <= 1e-12 * (1.0 + rate[j].abs()),
+                    "element {j}'s rate {r} against {}",
+                    rate[j]
+                );
                 let spent = check.margin(j) < 0.0;
                 all_hold &= !spent;
                 let law = el.law.margin(regimes[j], el.static_deflection_m + e[j], rate[j]);
