@@ -487,28 +487,7 @@ mod tests {
     /// run from the start.
     #[test]
     fn the_linear_path_hands_over_to_the_solver_as_the_solver_would_have_gone_on() {
-        let text = crate::vehicle::BUILT_IN
-            .iter()
-            .find(|(n, _)| *n == "planar-12dof-iso5982")
-            .unwrap()
-            .1
-            .replace(
-                "stiffness_n_m = \"tyre_k\"\n",
-                "stiffness_n_m = \"tyre_k\"\ndamping_n_s_m = 300.0\nlift_off = true\n",
-            );
-        let mut text = text;
-        for axle in ["front", "rear"] {
-            text = text.replace(
-                &format!("damping_n_s_m = \"{axle}_c\"\n"),
-                &format!(
-                    "damping_n_s_m = \"{axle}_c\"\nstops = {{ compression_m = 0.015, rebound_m = 0.015, stiffness_n_m = 2e5, damping_n_s_m = 500.0 }}\n"
-                ),
-            );
-        }
-        let v = crate::vehicle::ModelDoc::parse(&text, crate::error::Origin::Text)
-            .unwrap()
-            .resolve(&crate::vehicle::SetChoice::Base)
-            .unwrap();
+        let v = crate::dynamics::nonlinear::planar12_with_lift_off_and_stops(true);
         let asm = v.assemble().unwrap();
         let ss = StateSpace::from_assembly(&asm).unwrap();
         let spec = crate::road::synth::RoadSpec::class('D', 200.0, 0.05, 1, 3).unwrap();

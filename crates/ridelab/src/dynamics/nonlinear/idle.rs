@@ -501,6 +501,34 @@ impl Solver {
     }
 }
 
+/// The 12-DOF car of the nonlinear tests: tyres that lift off (damped, 300 N·s/m, or not) and
+/// bump and rebound stops 15 mm from static equilibrium (2e5 N/m, 500 N·s/m) on both struts.
+#[cfg(test)]
+pub(crate) fn planar12_with_lift_off_and_stops(damped_tyres: bool) -> crate::vehicle::Vehicle {
+    let tyre_damping = if damped_tyres { "damping_n_s_m = 300.0\n" } else { "" };
+    let mut text = crate::vehicle::BUILT_IN
+        .iter()
+        .find(|(n, _)| *n == "planar-12dof-iso5982")
+        .expect("a built-in model")
+        .1
+        .replace(
+            "stiffness_n_m = \"tyre_k\"\n",
+            &format!("stiffness_n_m = \"tyre_k\"\n{tyre_damping}lift_off = true\n"),
+        );
+    for axle in ["front", "rear"] {
+        text = text.replace(
+            &format!("damping_n_s_m = \"{axle}_c\"\n"),
+            &format!(
+                "damping_n_s_m = \"{axle}_c\"\nstops = {{ compression_m = 0.015, rebound_m = 0.015, stiffness_n_m = 2e5, damping_n_s_m = 500.0 }}\n"
+            ),
+        );
+    }
+    crate::vehicle::ModelDoc::parse(&text, crate::error::Origin::Text)
+        .expect("the model parses")
+        .resolve(&crate::vehicle::SetChoice::Base)
+        .expect("the model resolves")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -521,28 +549,7 @@ mod tests {
     }
 
     fn margins_against_the_laws(damped_tyres: bool) {
-        let tyre_damping = if damped_tyres { "damping_n_s_m = 300.0\n" } else { "" };
-        let mut text = crate::vehicle::BUILT_IN
-            .iter()
-            .find(|(n, _)| *n == "planar-12dof-iso5982")
-            .unwrap()
-            .1
-            .replace(
-                "stiffness_n_m = \"tyre_k\"\n",
-                &format!("stiffness_n_m = \"tyre_k\"\n{tyre_damping}lift_off = true\n"),
-            );
-        for axle in ["front", "rear"] {
-            text = text.replace(
-                &format!("damping_n_s_m = \"{axle}_c\"\n"),
-                &format!(
-                    "damping_n_s_m = \"{axle}_c\"\nstops = {{ compression_m = 0.015, rebound_m = 0.015, stiffness_n_m = 2e5, damping_n_s_m = 500.0 }}\n"
-                ),
-            );
-        }
-        let v = crate::vehicle::ModelDoc::parse(&text, crate::error::Origin::Text)
-            .unwrap()
-            .resolve(&crate::vehicle::SetChoice::Base)
-            .unwrap();
+        let v = planar12_with_lift_off_and_stops(damped_tyres);
         let asm = v.assemble().unwrap();
         let ss = StateSpace::from_assembly(&asm).unwrap();
         let (elements, _) = from_vehicle(&v, &asm);

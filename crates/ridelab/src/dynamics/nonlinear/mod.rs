@@ -110,6 +110,8 @@ use num_complex::Complex64;
 mod idle;
 mod modal;
 
+#[cfg(test)]
+pub(crate) use idle::planar12_with_lift_off_and_stops;
 pub use idle::{Around, IdleCheck, LinearPath};
 
 /// Newton iterations of the corrector stop when the update is below this, relative to the
