@@ -22,7 +22,7 @@ use crate::error::Error;
 use crate::vehicle::model::Quantity;
 use crate::vehicle::{Assembly, Target, Vehicle};
 use nalgebra::{DMatrix, DVector, DVectorView};
-use std::cell::RefCell;
+use std::cell::{OnceCell, RefCell};
 
 /// What a nonlinear ride found beyond its outputs.
 pub(super) struct Outcome {
@@ -134,7 +134,6 @@ where
     }
     let laws: Vec<Law> = elements.iter().map(|e| e.law.clone()).collect();
     let solver = Solver::new(ss, elements, dt_s)?;
-    let state_map = solver.state_map(state_rows);
     let n_steps = (duration_s / dt_s).ceil() as usize + 1;
     // The solver reads sample k + 1 just after the outputs of sample k read it for the road's
     // central-difference velocity: the block before is kept, so each sample is computed once.
@@ -157,8 +156,10 @@ where
         udot: vec![0.0; nu],
         last: None,
         y: DVector::zeros(ny),
-        read: vec![0.0; state_map.rows()],
-        state_map,
+        read: vec![0.0; state_rows.nrows()],
+        solver: &solver,
+        state_rows,
+        state_map: OnceCell::new(),
         force_range_n: vec![(f64::NEG_INFINITY, f64::INFINITY); rates.len()],
         stop_sides: origins
             .iter()
@@ -311,8 +312,12 @@ struct Outputs<'a, F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> {
     /// The step of the last call to `record`.
     last: Option<usize>,
     y: DVector<f64>,
-    /// `C` and the dampers' `(DA)` rows, and what they read at the current point.
-    state_map: StateMap,
+    /// `C` and the dampers' `(DA)` rows, their map for the solver's state (made when the
+    /// solver first records: a ride on the linear path to its end needs none) and what they
+    /// read at the current point.
+    solver: &'a Solver,
+    state_rows: DMatrix<f64>,
+    state_map: OnceCell<StateMap>,
     read: Vec<f64>,
     rates: Vec<Option<Rate>>,
     force_range_n: Vec<(f64, f64)>,
@@ -348,7 +353,10 @@ impl<F: Fn(usize, &mut [f64]), S: OutputSink + ?Sized> NonlinearSink for Outputs
     fn record(&mut self, k: usize, at: &GridPoint<'_>) {
         self.road_around(k);
         let deviation_n = at.deviation_n;
-        at.apply(&self.state_map, &mut self.read);
+        let map = self
+            .state_map
+            .get_or_init(|| self.solver.state_map(self.state_rows.clone()));
+        at.apply(map, &mut self.read);
         let ny = self.y.len();
         self.y.copy_from_slice(&self.read[..ny]);
         let u = DVectorView::from_slice(&self.u, self.u.len());

@@ -309,8 +309,93 @@ pub struct IdleCheck {
     before: Vec<f64>,
     after: Vec<f64>,
     /// When every element's margin is one piece that does not read the slope (an idle ride's
-    /// usual case): each as (constant, scale, output), checked in one pass.
-    single: Option<Vec<(f64, f64, usize)>>,
+    /// usual case): the bounds they put on the outputs, checked in one pass.
+    single: Option<Bounds>,
+}
+
+/// Margins that are one piece each, `c + s·y[r] ≥ 0`, as the bounds `lo[r] ≤ y[r] ≤ hi[r]` on
+/// the outputs they read, with the same verdict for every output value.
+///
+/// For `s > 0` the computed margin `fl(c + fl(s·y))` is non-decreasing in `y` (each rounding
+/// is monotone), so the outputs where it is below zero are all those below one float: `lo`, the
+/// least `y` at which the margin holds, found from `−c/s` by steps of one ulp. For `s < 0` it
+/// is non-increasing and `hi` the largest. A margin that is a negative constant (`s = 0`) is
+/// spent for every finite output: `lo = +∞`. Several margins on one output (a strut's two
+/// stops) intersect; an output no margin reads is bounded by `±∞`. A NaN output is within its
+/// bounds, as `c + s·NaN < 0` is false. A grid point is then checked by two comparisons per
+/// output and no branch (the compiler's vector lanes along the outputs), where the margins
+/// took a product, a sum and a comparison each, read through their outputs' indices.
+#[derive(Debug, Clone)]
+struct Bounds {
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+}
+
+/// Ulps searched from `−c/s` for a margin's bound (the quotient is within a few ulps of it).
+const BOUND_ULPS: usize = 64;
+
+impl Bounds {
+    /// The bounds of `margins` `(c, s, r)` on `outputs` outputs; `None` when a bound is not
+    /// found within [`BOUND_ULPS`] of `−c/s` (a margin whose quotient overflows or vanishes:
+    /// the margins are then checked one by one).
+    fn new(margins: &[(f64, f64, usize)], outputs: usize) -> Option<Self> {
+        let mut b = Bounds {
+            lo: vec![f64::NEG_INFINITY; outputs],
+            hi: vec![f64::INFINITY; outputs],
+        };
+        for &(c, s, r) in margins {
+            let holds = |y: f64| c + s * y >= 0.0;
+            if s == 0.0 {
+                // A negative constant (the others are left out): spent at every finite output.
+                if c < 0.0 {
+                    b.lo[r] = f64::INFINITY;
+                }
+                continue;
+            }
+            // Towards the side where the margin holds: up for `s > 0`, down for `s < 0`.
+            let step = |y: f64, up: bool| if up { y.next_up() } else { y.next_down() };
+            let toward = |y: f64| step(y, s > 0.0);
+            let away = |y: f64| step(y, s < 0.0);
+            let mut y = -c / s;
+            if !y.is_finite() {
+                return None;
+            }
+            let mut steps = 0;
+            while !holds(y) {
+                y = toward(y);
+                steps += 1;
+                if steps > BOUND_ULPS {
+                    return None;
+                }
+            }
+            while holds(away(y)) {
+                y = away(y);
+                steps += 1;
+                if steps > BOUND_ULPS {
+                    return None;
+                }
+            }
+            if s > 0.0 {
+                b.lo[r] = b.lo[r].max(y);
+            } else {
+                b.hi[r] = b.hi[r].min(y);
+            }
+        }
+        Some(b)
+    }
+
+    /// Whether an output is out of its bounds: a margin spent at the outputs `y`.
+    #[inline(always)]
+    fn spent(&self, y: &[f64]) -> bool {
+        // Every output the bounds cover (fewer outputs: the caller's fault, never a margin
+        // passed over).
+        let y = &y[..self.lo.len()];
+        let mut out = false;
+        for ((y, lo), hi) in y.iter().zip(&self.lo).zip(&self.hi) {
+            out |= (*y < *lo) | (*y > *hi);
+        }
+        out
+    }
 }
 
 impl IdleCheck {
@@ -349,8 +434,9 @@ impl IdleCheck {
         }
         c.value = vec![0.0; c.constant.len()];
         let one_each = c.elements.iter().all(|&(first, end, _)| end - first <= 1);
-        c.single = (one_each && c.rate_pieces.is_empty()).then(|| {
-            c.elements
+        if one_each && c.rate_pieces.is_empty() {
+            let margins: Vec<(f64, f64, usize)> = c
+                .elements
                 .iter()
                 .filter(|&&(first, end, _)| end > first)
                 .filter(|&&(first, _, _)| c.row[first] != usize::MAX || c.constant[first] < 0.0)
@@ -359,8 +445,9 @@ impl IdleCheck {
                     usize::MAX => (c.constant[first], 0.0, 0),
                     r => (c.constant[first], c.scale[first], r),
                 })
-                .collect()
-        });
+                .collect();
+            c.single = Bounds::new(&margins, path.ss.n_outputs());
+        }
         c.central = vec![0.0; c.rate_pieces.len()];
         c
     }
@@ -399,8 +486,8 @@ impl IdleCheck {
     #[inline]
     pub fn holds(&mut self, y: &[f64], road: Around<'_>, dt_s: f64) -> bool {
         if let Some(single) = &self.single {
-            // Every margin one piece at the central slope: the same sums, none kept.
-            return !single.iter().any(|&(c, s, r)| c + s * y[r] < 0.0);
+            // Every margin one piece at the central slope: its bounds, the same verdict.
+            return !single.spent(y);
         }
         // The slopes' changes only for pieces that read them (three divisions a wheel).
         if !self.rate_pieces.is_empty() {
@@ -533,6 +620,59 @@ pub(crate) fn planar12_with_lift_off_and_stops(damped_tyres: bool) -> crate::veh
 mod tests {
     use super::*;
     use crate::dynamics::nonlinear::from_vehicle;
+
+    /// The bounds give the margins' own verdict `c + s·y < 0` at every output value tried: on
+    /// both sides of each bound by up to 40 ulps, at ±0, ±∞, NaN and spread values, for scales
+    /// and constants of both signs over 24 decades, alone and two on one output (a strut's
+    /// stops); a negative constant spends at every finite output.
+    #[test]
+    fn the_bounds_are_the_margins_verdict_at_every_output() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut tried = 0;
+        for _ in 0..2000 {
+            let sign = |x: f64| if x < 0.5 { -1.0 } else { 1.0 };
+            let (sc, ss) = (sign(next()), sign(next()));
+            let c = sc * 10f64.powf(24.0 * next() - 12.0);
+            let s = ss * 10f64.powf(24.0 * next() - 12.0);
+            let (c2, s2) = (0.3 * c.abs() + next(), -(0.7 + next()) * ss * s);
+            let pairs = [vec![(c, s, 1)], vec![(c, s, 1), (c2, s2, 1)]];
+            for margins in pairs {
+                let bounds = Bounds::new(&margins, 3).expect("a bound within the ulps searched");
+                let mut ys = vec![0.0, -0.0, f64::INFINITY, f64::NEG_INFINITY, f64::NAN, 1e300, -1e300];
+                for &(c, s, _) in &margins {
+                    let mut up = -c / s;
+                    let mut down = up;
+                    for _ in 0..40 {
+                        ys.extend([up, down]);
+                        (up, down) = (up.next_up(), down.next_down());
+                    }
+                    ys.push((-c / s) * (1.0 + 1e-3 * (next() - 0.5)));
+                }
+                for y in ys {
+                    let spent = margins.iter().any(|&(c, s, _)| c + s * y < 0.0);
+                    // The other outputs at values that would spend a margin there: never read.
+                    let out = [-1e308, y, f64::NEG_INFINITY];
+                    assert_eq!(bounds.spent(&out), spent, "{margins:?} at {y:e}");
+                    tried += 1;
+                }
+            }
+        }
+        assert!(tried > 300_000);
+        let constant = Bounds::new(&[(-0.5, 0.0, 0)], 1).unwrap();
+        for y in [0.0, 1e300, -1e300, 7.0] {
+            assert!(constant.spent(&[y]));
+        }
+        assert!(
+            Bounds::new(&[(0.5, 1e-320, 0)], 1).is_none(),
+            "a quotient that overflows"
+        );
+    }
 
     /// The margins the linear path reads from its outputs against each law's own
     /// ([`super::super::Law::margin`] at the deflection and rate the solver projects): equal

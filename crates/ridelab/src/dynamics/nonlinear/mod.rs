@@ -106,6 +106,7 @@ use crate::error::Error;
 use crate::vehicle::{Assembly, Lower, Vehicle};
 use nalgebra::{DMatrix, DVector, Dyn, LU};
 use num_complex::Complex64;
+use std::sync::OnceLock;
 
 mod idle;
 mod modal;
@@ -693,9 +694,8 @@ impl Work {
 #[derive(Debug, Clone)]
 pub struct Solver {
     dt_s: f64,
-    a: DMatrix<f64>,
-    b0: DMatrix<f64>,
-    b1: DMatrix<f64>,
+    /// The linear model (`A`, `B₀`, `B₁` step it).
+    ss: StateSpace,
     /// `G` (states × elements).
     g: DMatrix<f64>,
     /// `D` (elements × states).
@@ -711,6 +711,15 @@ pub struct Solver {
     deviation: Vec<Vec<(f64, f64, f64)>>,
     /// `[B₀ B₁ G]`: every input of the hold integrals.
     inputs: DMatrix<f64>,
+    /// The step's matrices, built at the first step ([`Self::stepping`]).
+    stepping: OnceLock<Stepping>,
+}
+
+/// What a solver needs to step beyond its laws and maps: the hold integrals of the full step and
+/// their modal form. Built when a run first steps, not with the solver, so that a ride on the
+/// linear path (`idle.rs`) that never hands over does not pay for them (4 % of such a ride).
+#[derive(Debug, Clone)]
+struct Stepping {
     /// The sub-steps' matrices in modal form, when accepted.
     modal: Option<ModalHold>,
     full: StepMatrices,
@@ -791,14 +800,9 @@ impl Solver {
         inputs.columns_mut(0, nu).copy_from(&ss.b0);
         inputs.columns_mut(nu, nu).copy_from(&ss.b1);
         inputs.columns_mut(2 * nu, ne).copy_from(&g);
-        // Accepted when it reproduces the block exponential at the full step and at a short
-        // sub-step (the event sub-steps lie between).
-        let modal = ModalHold::new(&ss.a, &inputs, &[dt_s, 1e-3 * dt_s]);
-        let mut solver = Solver {
+        Ok(Solver {
             dt_s,
-            a: ss.a.clone(),
-            b0: ss.b0.clone(),
-            b1: ss.b1.clone(),
+            ss: ss.clone(),
             g,
             d,
             e,
@@ -807,49 +811,54 @@ impl Solver {
             elements,
             deviation,
             inputs,
-            modal,
-            full: StepMatrices {
-                phi: DMatrix::zeros(0, 0),
-                g0u: DMatrix::zeros(0, 0),
-                g1u: DMatrix::zeros(0, 0),
-                g0f: DMatrix::zeros(0, 0),
-                g1f: DMatrix::zeros(0, 0),
-                p: DMatrix::zeros(0, 0),
-                q: DMatrix::zeros(0, 0),
-            },
-            fast: None,
-        };
-        // The full step from the block exponential, once.
-        let mut full = solver.step_matrices(hold::block_exponential(&ss.a, &solver.inputs, dt_s), dt_s);
-        // The linear part from the linear core itself, so that an inactive run is its recursion.
-        let lin = Discretisation::first_order_hold(ss, dt_s);
-        full.phi = lin.phi;
-        full.g0u = lin.gamma0;
-        full.g1u = lin.gamma1;
-        solver.full = full;
-        solver.fast = solver.modal.as_ref().map(|m| modal::Engine::new(&solver, m, ss));
-        Ok(solver)
+            stepping: OnceLock::new(),
+        })
+    }
+
+    /// The step's matrices, built on the first call.
+    fn stepping(&self) -> &Stepping {
+        self.stepping.get_or_init(|| {
+            let (ss, dt_s) = (&self.ss, self.dt_s);
+            // Accepted when it reproduces the block exponential at the full step and at a short
+            // sub-step (the event sub-steps lie between).
+            let modal = ModalHold::new(&ss.a, &self.inputs, &[dt_s, 1e-3 * dt_s]);
+            // The full step from the block exponential, once.
+            let mut full = self.step_matrices(hold::block_exponential(&ss.a, &self.inputs, dt_s), dt_s);
+            // The linear part from the linear core itself, so that an inactive run is its
+            // recursion.
+            let lin = Discretisation::first_order_hold(ss, dt_s);
+            full.phi = lin.phi;
+            full.g0u = lin.gamma0;
+            full.g1u = lin.gamma1;
+            let fast = modal.as_ref().map(|m| modal::Engine::new(self, m, ss));
+            Stepping { modal, full, fast }
+        })
     }
 
     /// The same solver without its modal coordinates: every step with the dense matrices (and
     /// the sub-steps' from the modal hold integrals when accepted), the reference the modal
     /// solver is tested against.
     pub fn reference(&self) -> Solver {
-        Solver {
+        let stepping = Stepping {
             fast: None,
+            ..self.stepping().clone()
+        };
+        Solver {
+            stepping: OnceLock::from(stepping),
             ..self.clone()
         }
     }
 
     /// True when [`Solver::run`] runs in modal coordinates.
     pub fn is_modal(&self) -> bool {
-        self.fast.is_some()
+        self.stepping().fast.is_some()
     }
 
     /// The map `m` (rows × states) of the state, with its modal form when this solver runs in
     /// modal coordinates, for [`GridPoint::apply`].
     pub fn state_map(&self, m: DMatrix<f64>) -> StateMap {
         let modal = self
+            .stepping()
             .fast
             .as_ref()
             .map(|f| modal::mode_major(&f.modal_rows(&m), m.nrows()));
@@ -881,16 +890,16 @@ impl Solver {
     /// The exact FOH matrices for a step of `len_s`: from the modal form when it was accepted
     /// (`dynamics/hold.rs`), else one block exponential of dimension `n + 2(2m + q)`.
     fn matrices(&self, len_s: f64) -> StepMatrices {
-        let hold = match &self.modal {
+        let hold = match &self.stepping().modal {
             Some(modal) => modal.matrices(len_s),
-            None => hold::block_exponential(&self.a, &self.inputs, len_s),
+            None => hold::block_exponential(&self.ss.a, &self.inputs, len_s),
         };
         self.step_matrices(hold, len_s)
     }
 
     /// Splits the hold integrals of `[B₀ B₁ G]` into the road input's and the forces' matrices.
     fn step_matrices(&self, hold: Hold, len_s: f64) -> StepMatrices {
-        let (nu, ne) = (self.b0.ncols(), self.g.ncols());
+        let (nu, ne) = (self.ss.b0.ncols(), self.g.ncols());
         let Hold {
             phi,
             psi0,
@@ -917,7 +926,7 @@ impl Solver {
     /// True when sub-steps take their matrices from the modal form (`dynamics/hold.rs`), false
     /// when from the block exponential (a model without an accurate eigenvector basis).
     pub fn modal_substeps(&self) -> bool {
-        self.modal.is_some()
+        self.stepping().modal.is_some()
     }
 
     /// `e = D s + E u`, `v = (DA) s + (DB₀) u + E u̇`.
@@ -965,9 +974,9 @@ impl Solver {
 
     /// `ṡ = A s + B₀ u + B₁ u̇ + G Δf`.
     fn rate(&self, s: &DVector<f64>, u: &DVector<f64>, udot: &DVector<f64>, f: &DVector<f64>) -> DVector<f64> {
-        let mut r = &self.a * s;
-        r.gemv(1.0, &self.b0, u, 1.0);
-        r.gemv(1.0, &self.b1, udot, 1.0);
+        let mut r = &self.ss.a * s;
+        r.gemv(1.0, &self.ss.b0, u, 1.0);
+        r.gemv(1.0, &self.ss.b1, udot, 1.0);
         r.gemv(1.0, &self.g, f, 1.0);
         r
     }
@@ -1011,7 +1020,7 @@ impl Solver {
         self.project(&out.s, u_b, udot, &mut work.e0, &mut work.v0);
         // The full step's Jacobian depends on the regimes only: kept while they stay.
         let fresh;
-        let lu = if std::ptr::eq(m, &self.full) {
+        let lu = if std::ptr::eq(m, &self.stepping().full) {
             if work.full_lu.as_ref().is_none_or(|(r, _)| r != regimes) {
                 work.full_lu = Some((regimes.to_vec(), self.jacobian(m, regimes)));
             }
@@ -1105,12 +1114,12 @@ impl Solver {
         input: &mut I,
         sink: &mut S,
     ) -> Result<RunStats, Error> {
-        if let Some(fast) = &self.fast {
+        if let Some(fast) = &self.stepping().fast {
             return fast.run(self, s0, regimes, input, sink);
         }
         let mut stats = RunStats::default();
         let n = input.n_steps();
-        let (ns, nu, ne) = (self.a.nrows(), self.b0.ncols(), self.elements.len());
+        let (ns, nu, ne) = (self.ss.a.nrows(), self.ss.b0.ncols(), self.elements.len());
         if n == 0 {
             return Ok(stats);
         }
@@ -1215,7 +1224,7 @@ impl Solver {
         stats: &mut RunStats,
     ) -> Result<(), Error> {
         let h = self.dt_s;
-        let mut active = self.substep(&self.full, s_a, u_a, u_b, udot, f_a, regimes, work, end)?;
+        let mut active = self.substep(&self.stepping().full, s_a, u_a, u_b, udot, f_a, regimes, work, end)?;
         let mut flagged = self.flagged(regimes, end);
         if flagged.is_empty() {
             stats.active_steps += usize::from(active);
@@ -2325,7 +2334,9 @@ mod tests {
         let modal = Solver::new(&ss, elements, 1e-3).unwrap();
         assert!(modal.modal_substeps());
         let mut block = modal.clone();
-        block.modal = None;
+        if let Some(stepping) = block.stepping.get_mut() {
+            stepping.modal = None;
+        }
         // Then 4 cm waves of 37 ms: the wheel hops from crest to crest.
         let road = |k: usize| match k {
             100..400 => -0.1,
