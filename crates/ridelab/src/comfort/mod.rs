@@ -14,7 +14,7 @@ pub mod tables;
 pub mod weighting;
 
 pub use assess::{Axis, Location, Posture, Zone};
-pub use stream::Stream;
+pub use stream::{Stream, StreamSet};
 pub use weighting::{DigitalWeighting, WeightingParams};
 
 use crate::error::Error;

@@ -89,12 +89,18 @@ impl Stream {
     /// Adds one sample, m/s².
     #[inline]
     pub fn push(&mut self, x_m_s2: f64) {
+        let v = self.filter.step(x_m_s2);
+        self.accumulate(x_m_s2, v);
+    }
+
+    /// Adds sample `x_m_s2` whose weighted value is `v` (this stream's sections' output).
+    #[inline(always)]
+    fn accumulate(&mut self, x_m_s2: f64, v: f64) {
         if !x_m_s2.is_finite() && self.not_finite.is_none() {
             self.not_finite = Some((self.n, x_m_s2));
         }
         self.sum_m_s2 += x_m_s2;
         self.largest_m_s2 = larger(self.largest_m_s2, x_m_s2.abs());
-        let v = self.filter.step(x_m_s2);
         self.sum_squares += v * v;
         self.sum_fourth_powers += v.powi(4);
         self.peak_m_s2 = larger(self.peak_m_s2, v.abs());
@@ -178,6 +184,70 @@ impl Stream {
     }
 }
 
+/// The streamed evaluations of several outputs of one record (a ride's seats), fed together:
+/// each output's [`Stream`], and two of them that weight alike (the same weighting at the same
+/// rate: their sections bit for bit) filtered in the two lanes of one cascade. Every stream's
+/// numbers are those it gives alone, bit for bit (`tests`); the pair takes the instructions of
+/// one (the sections are most of a stream's cost per sample).
+#[derive(Debug, Clone, Default)]
+pub struct StreamSet {
+    /// Each output's index in a record's outputs and its evaluation.
+    streams: Vec<(usize, Stream)>,
+    /// Pairs `(i, j)` of `streams` filtered in lanes, with their cascade; the lanes' state is
+    /// theirs while paired (their own filters' state is set again by [`Self::into_streams`]).
+    pairs: Vec<(usize, usize, SectionsFilter<2>)>,
+    /// The streams in no pair.
+    alone: Vec<usize>,
+}
+
+impl StreamSet {
+    /// The evaluations `streams`, each of the output `y[index]` of a record's samples: paired
+    /// in order, each with the first later one that weights alike.
+    pub fn new(streams: Vec<(usize, Stream)>) -> Self {
+        let mut paired = vec![false; streams.len()];
+        let (mut pairs, mut alone) = (Vec::new(), Vec::new());
+        for i in 0..streams.len() {
+            if paired[i] {
+                continue;
+            }
+            let partner =
+                (i + 1..streams.len()).find(|&j| !paired[j] && streams[i].1.filter.same_sections(&streams[j].1.filter));
+            match partner {
+                Some(j) => {
+                    paired[j] = true;
+                    pairs.push((i, j, SectionsFilter::pair(&streams[i].1.filter, &streams[j].1.filter)));
+                }
+                None => alone.push(i),
+            }
+        }
+        StreamSet { streams, pairs, alone }
+    }
+
+    /// Adds one sample of the record: `y` holds every output.
+    #[inline]
+    pub fn push(&mut self, y: &[f64]) {
+        for (i, j, filter) in &mut self.pairs {
+            let (a, b) = (y[self.streams[*i].0], y[self.streams[*j].0]);
+            let [va, vb] = filter.step_lanes([a, b]);
+            self.streams[*i].1.accumulate(a, va);
+            self.streams[*j].1.accumulate(b, vb);
+        }
+        for &i in &self.alone {
+            let (o, stream) = &mut self.streams[i];
+            stream.push(y[*o]);
+        }
+    }
+
+    /// The evaluations, in the order given, each as if it had been fed alone.
+    pub fn into_streams(mut self) -> Vec<(usize, Stream)> {
+        for (i, j, filter) in &self.pairs {
+            self.streams[*i].1.filter = filter.lane(0);
+            self.streams[*j].1.filter = filter.lane(1);
+        }
+        self.streams
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -250,6 +320,64 @@ mod tests {
                 e.aw_m_s2,
                 whole.aw_m_s2
             );
+        }
+    }
+
+    /// A set of three seats, two weighted alike (paired in lanes) and one not, gives each
+    /// seat's evaluation and weighted signal alone bit for bit, and hands each stream back in
+    /// its own state: fed the first half together and the rest alone, as fed alone throughout.
+    #[test]
+    fn a_set_of_streams_is_each_stream_alone_bit_for_bit() {
+        let (fs, n) = (1000.0, 12_000);
+        let base = signal(n, fs);
+        let records: Vec<Vec<f64>> = (0..3)
+            .map(|r| {
+                base.iter()
+                    .enumerate()
+                    .map(|(k, x)| x * (1.0 + 0.3 * r as f64) + 0.01 * ((k * (r + 2)) % 7) as f64)
+                    .collect()
+            })
+            .collect();
+        let weightings = [WeightingName::Wk, WeightingName::Wd, WeightingName::Wk];
+        let alone = |r: usize| Stream::new(fs, &Options::new(weightings[r]), true).unwrap();
+        // Outputs 4, 1 and 2 of a record of five.
+        let outputs = [4, 1, 2];
+        let set_of = || StreamSet::new((0..3).map(|r| (outputs[r], alone(r))).collect());
+        let row = |k: usize| {
+            let mut y = [f64::NAN; 5];
+            for r in 0..3 {
+                y[outputs[r]] = records[r][k];
+            }
+            y
+        };
+        let mut set = set_of();
+        assert_eq!((set.pairs.len(), set.alone.len()), (1, 1), "the two Wk seats paired");
+        (0..n).for_each(|k| set.push(&row(k)));
+        let mut half = set_of();
+        (0..n / 2).for_each(|k| half.push(&row(k)));
+        let mut half = half.into_streams();
+        for (r, (_, stream)) in half.iter_mut().enumerate() {
+            records[r][n / 2..].iter().for_each(|&x| stream.push(x));
+        }
+        for (r, ((o, together), (_, continued))) in set.into_streams().into_iter().zip(half).enumerate() {
+            assert_eq!(o, outputs[r]);
+            let mut single = alone(r);
+            records[r].iter().for_each(|&x| single.push(x));
+            let (want, want_signal) = single.finish_with_mean().unwrap();
+            for (name, stream) in [("together", together), ("half together", continued)] {
+                let (e, kept) = stream.finish_with_mean().unwrap();
+                assert_eq!(kept, want_signal, "seat {r} {name}: the weighted signal");
+                for (q, a, b) in [
+                    ("aw", e.aw_m_s2, want.aw_m_s2),
+                    ("vdv", e.vdv_m_s175, want.vdv_m_s175),
+                    ("mtvv", e.mtvv_m_s2, want.mtvv_m_s2),
+                    ("mtvv_exp", e.mtvv_exp_m_s2, want.mtvv_exp_m_s2),
+                    ("peak", e.peak_m_s2, want.peak_m_s2),
+                    ("crest", e.crest_factor, want.crest_factor),
+                ] {
+                    assert_eq!(a.to_bits(), b.to_bits(), "seat {r} {name} {q}: {a} against {b}");
+                }
+            }
         }
     }
 

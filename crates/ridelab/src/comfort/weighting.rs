@@ -249,7 +249,7 @@ impl DigitalWeighting {
     pub(crate) fn filter_state(&self) -> SectionsFilter {
         SectionsFilter {
             sections: self.sections.clone(),
-            state: vec![[0.0; 2]; self.sections.len()],
+            state: vec![[[0.0]; 2]; self.sections.len()],
         }
     }
 
@@ -269,25 +269,72 @@ impl DigitalWeighting {
     }
 }
 
-/// Cascaded second-order sections with their state (direct form II transposed).
+/// Cascaded second-order sections with their state (direct form II transposed), for `L`
+/// signals filtered together: lane `l` of the state is signal `l`'s, and each lane takes the
+/// operations one signal's cascade takes, in the same order (the lanes' results are the
+/// one-lane filter's bit for bit, in the vector lanes of the compiler's choice).
 #[derive(Debug, Clone)]
-pub(crate) struct SectionsFilter {
+pub(crate) struct SectionsFilter<const L: usize = 1> {
     sections: Vec<Biquad>,
-    state: Vec<[f64; 2]>,
+    /// Per section `[z₀, z₁]`, each over the lanes.
+    state: Vec<[[f64; L]; 2]>,
 }
 
 impl SectionsFilter {
     /// Filters one sample.
     #[inline]
     pub(crate) fn step(&mut self, x: f64) -> f64 {
+        self.step_lanes([x])[0]
+    }
+
+    /// Whether `other` has the same sections (bit for bit): the same weighting at the same rate.
+    pub(crate) fn same_sections(&self, other: &SectionsFilter) -> bool {
+        let bits = |s: &Biquad| (s.b.map(f64::to_bits), s.a.map(f64::to_bits));
+        self.sections.len() == other.sections.len()
+            && self
+                .sections
+                .iter()
+                .zip(&other.sections)
+                .all(|(a, b)| bits(a) == bits(b))
+    }
+
+    /// Two filters of the same sections (`same_sections`) as the lanes of one, each lane in
+    /// its filter's state.
+    pub(crate) fn pair(a: &SectionsFilter, b: &SectionsFilter) -> SectionsFilter<2> {
+        SectionsFilter {
+            sections: a.sections.clone(),
+            state: a
+                .state
+                .iter()
+                .zip(&b.state)
+                .map(|(za, zb)| [[za[0][0], zb[0][0]], [za[1][0], zb[1][0]]])
+                .collect(),
+        }
+    }
+}
+
+impl<const L: usize> SectionsFilter<L> {
+    /// Filters one sample of each lane.
+    #[inline(always)]
+    pub(crate) fn step_lanes(&mut self, x: [f64; L]) -> [f64; L] {
         let mut v = x;
-        for (s, z) in self.sections.iter().zip(self.state.iter_mut()) {
-            let y = s.b[0] * v + z[0];
-            z[0] = s.b[1] * v - s.a[0] * y + z[1];
-            z[1] = s.b[2] * v - s.a[1] * y;
-            v = y;
+        for (s, [z0, z1]) in self.sections.iter().zip(self.state.iter_mut()) {
+            for l in 0..L {
+                let y = s.b[0] * v[l] + z0[l];
+                z0[l] = s.b[1] * v[l] - s.a[0] * y + z1[l];
+                z1[l] = s.b[2] * v[l] - s.a[1] * y;
+                v[l] = y;
+            }
         }
         v
+    }
+
+    /// Lane `l` as a one-lane filter in its state.
+    pub(crate) fn lane(&self, l: usize) -> SectionsFilter {
+        SectionsFilter {
+            sections: self.sections.clone(),
+            state: self.state.iter().map(|[z0, z1]| [[z0[l]], [z1[l]]]).collect(),
+        }
     }
 }
 

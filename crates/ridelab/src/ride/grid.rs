@@ -160,8 +160,8 @@ pub struct SelectiveRecorder {
     pub keep: Vec<usize>,
     /// Kept series, in the order of `keep`.
     pub series: Vec<Vec<f64>>,
-    /// Seat outputs evaluated per ISO 2631-1 as they arrive: the output and its evaluation.
-    pub streams: Vec<(usize, crate::comfort::Stream)>,
+    /// Seat outputs evaluated per ISO 2631-1 as they arrive: each output and its evaluation.
+    pub streams: crate::comfort::StreamSet,
     /// Groups of outputs summed at every step, with the statistics of their sum.
     pub totals: Vec<Total>,
     /// Statistics of every output.
@@ -198,9 +198,7 @@ impl OutputSink for SelectiveRecorder {
         for (s, &i) in self.series.iter_mut().zip(&self.keep) {
             s.push(y[i]);
         }
-        for (i, stream) in &mut self.streams {
-            stream.push(y[*i]);
-        }
+        self.streams.push(y);
         for t in &mut self.totals {
             let total: f64 = t.outputs.iter().map(|&i| y[i]).sum();
             t.count += 1;

@@ -147,6 +147,7 @@ pub fn run(request: &Request) -> Result<Ride, Error> {
     } else {
         Vec::new()
     };
+    let streams = crate::comfort::StreamSet::new(streams);
     let (axles, totals): (Vec<_>, Vec<_>) = summary::axles(vehicle, &asm.static_tyre_force_n, &tyre_outputs)
         .into_iter()
         .unzip();
@@ -195,7 +196,7 @@ pub fn run(request: &Request) -> Result<Ride, Error> {
     // Each seat weighted once: its evaluation, its segments and its recorded series share the
     // weighted signal.
     let (seats, weighted) = if streamed {
-        finish_seats(vehicle, std::mem::take(&mut sink.streams))?
+        finish_seats(vehicle, std::mem::take(&mut sink.streams).into_streams())?
     } else {
         let series_of = |i: usize| keep.iter().position(|&k| k == i).map(|p| sink.series[p].as_slice());
         evaluate_seats(vehicle, fs, series_of)?
