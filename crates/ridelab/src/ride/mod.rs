@@ -34,6 +34,7 @@ mod request;
 pub mod result;
 mod segments;
 mod summary;
+mod tracks;
 
 pub use grid::{
     GOOD_EVENT_STEPS, MIN_EVENT_STEPS, MIN_STEPS_PER_PERIOD, RideSettings, check_event_steps, drive, event_profile,
@@ -45,6 +46,7 @@ pub use result::{
     AxleResult, ContactResult, DamperResult, OutputStats, Ride, SeatResult, SegmentResult, SegmentSeat, SegmentTyre,
     Series, StopResult, TyreResult, WorkingSpace,
 };
+pub use tracks::WheelTracks;
 
 use crate::comfort::AwMethod;
 use crate::dynamics::StateSpace;
@@ -67,6 +69,7 @@ pub fn run(request: &Request) -> Result<Ride, Error> {
         record,
         linear,
         aw_method,
+        wheel_tracks,
     } = *request;
     request.check()?;
     // Every wheel's tyre force is computed: outputs from `declared` on are the ones added for
@@ -99,7 +102,15 @@ pub fn run(request: &Request) -> Result<Ride, Error> {
         );
     }
     let tyre_context = |wi: usize| tyre_context(vehicle, &asm, wi);
-    let tracks = wheel_inputs(vehicle, &asm, profile, contact)?;
+    let tracks = match wheel_tracks {
+        Some(t) if !std::ptr::eq(t.road(), profile) => {
+            return Err(Error::InvalidRequest(
+                "the ride's shared wheel tracks are of another road than its own".into(),
+            ));
+        }
+        Some(t) => t.of(vehicle, &asm, contact)?,
+        None => wheel_inputs(vehicle, &asm, profile, contact)?,
+    };
     let duration_s = (length - wheelbase) / v;
     let tyre_outputs = summary::tyre_outputs(vehicle);
     let record_all = record == Record::Series;
@@ -332,20 +343,12 @@ fn wheel_inputs(
     asm: &Assembly,
     profile: &Profile,
     contact: Contact,
-) -> Result<Vec<Vec<f64>>, Error> {
+) -> Result<Vec<std::sync::Arc<[f64]>>, Error> {
     vehicle
         .wheels
         .iter()
         .enumerate()
-        .map(|(wi, w)| {
-            contact
-                .apply(
-                    &profile.track(w.path),
-                    profile.spacing_m,
-                    Some(&tyre_context(vehicle, asm, wi)),
-                )
-                .map_err(|e| Error::InvalidRequest(format!("wheel {}: {e}", w.name)))
-        })
+        .map(|(wi, w)| Ok(tracks::filter(profile, w, contact, &tyre_context(vehicle, asm, wi))?.into()))
         .collect()
 }
 

@@ -178,6 +178,8 @@ impl<'a> Plan<'a> {
             record: self.record,
             linear: self.linear,
             aw_method: self.aw_method,
+            // Each job's road is its own (an event's road is laid out for its speed).
+            wheel_tracks: None,
         }
     }
 }

@@ -1,5 +1,6 @@
 //! What a ride is asked to do: one vehicle over one road at one speed with one contact model.
 
+use super::WheelTracks;
 use crate::comfort::AwMethod;
 use crate::road::Profile;
 use crate::road::contact::Contact;
@@ -57,6 +58,9 @@ pub struct Request<'a> {
     /// nothing kept; [`AwMethod::Exact`] keeps the seat signals for the exact weighting and
     /// the band method).
     pub aw_method: AwMethod,
+    /// The road's contact-filtered wheel paths shared with the other rides of the road (default
+    /// none: this ride filters its own); they must be of this request's road.
+    pub wheel_tracks: Option<&'a WheelTracks<'a>>,
 }
 
 impl<'a> Request<'a> {
@@ -72,6 +76,7 @@ impl<'a> Request<'a> {
             record: Record::Summary,
             linear: false,
             aw_method: AwMethod::Sections,
+            wheel_tracks: None,
         }
     }
 
@@ -106,5 +111,14 @@ impl<'a> Request<'a> {
     /// With each seat's a_w obtained by `aw_method`.
     pub fn aw_method(self, aw_method: AwMethod) -> Self {
         Request { aw_method, ..self }
+    }
+
+    /// Taking its wheels' contact-filtered paths from `tracks` (of this request's road), which
+    /// keeps those it filters for the road's other rides.
+    pub fn wheel_tracks(self, tracks: &'a WheelTracks<'a>) -> Self {
+        Request {
+            wheel_tracks: Some(tracks),
+            ..self
+        }
     }
 }

@@ -607,6 +607,8 @@ fn poisoned() -> Error {
 fn ride_job(job: &Job, m: &Manifest, vehicles: &Vehicles, record: crate::ride::Record) -> Result<JobRides, Error> {
     let (profile, warnings) = load_road(&job.road, &m.read_options()?)?;
     let contacts: Vec<Contact> = m.contacts.iter().map(|c| Contact::parse(c)).collect::<Result<_, _>>()?;
+    // Each wheel path filtered once per contact model and tyre for all the speeds.
+    let tracks = crate::ride::WheelTracks::new(&profile);
     let mut rides = Vec::new();
     let mut first = None;
     for &speed in &m.speeds_kmh {
@@ -621,7 +623,8 @@ fn ride_job(job: &Job, m: &Manifest, vehicles: &Vehicles, record: crate::ride::R
                 .contact(*c)
                 .dt_s(m.dt_ms / 1000.0)
                 .aw_method(m.aw_method)
-                .record(record);
+                .record(record)
+                .wheel_tracks(&tracks);
             request.segment_m = m.segment_m;
             rides.push(crate::ride::run(&request)?);
         }
@@ -723,20 +726,23 @@ fn finished_job(path: &Path, key: &str) -> bool {
 /// Builds a table from rows of (column, value) pairs: the union of the columns in order of first
 /// appearance; numbers as numeric columns, strings as text columns; missing cells NaN or empty.
 fn rows_table(rows: &[Vec<(String, serde_json::Value)>]) -> Table {
-    let mut names: Vec<String> = Vec::new();
-    for r in rows {
-        for (k, _) in r {
-            if !names.contains(k) {
-                names.push(k.clone());
-            }
+    // The columns in order of first appearance, and each row's cells by column (a row's first
+    // cell of a name, as a search of the row would find it), in one pass over the cells.
+    let mut names: Vec<&str> = Vec::new();
+    let mut column_of: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
+    let mut columns: Vec<Vec<Option<&serde_json::Value>>> = Vec::new();
+    for (ri, r) in rows.iter().enumerate() {
+        for (k, v) in r {
+            let c = *column_of.entry(k.as_str()).or_insert_with(|| {
+                names.push(k.as_str());
+                columns.push(vec![None; rows.len()]);
+                names.len() - 1
+            });
+            columns[c][ri].get_or_insert(v);
         }
     }
     let mut t = Table::default();
-    for name in &names {
-        let cells: Vec<Option<&serde_json::Value>> = rows
-            .iter()
-            .map(|r| r.iter().find(|(k, _)| k == name).map(|(_, v)| v))
-            .collect();
+    for (name, cells) in names.into_iter().zip(columns) {
         if cells.iter().flatten().any(|v| v.is_string()) {
             t = t.text(
                 name,
@@ -770,8 +776,16 @@ fn delta_rows(runs: &[Vec<(String, serde_json::Value)>], reference: &str) -> Vec
     };
     let is_ref =
         |r: &Vec<(String, serde_json::Value)>| get(r, "contact").as_ref().and_then(|v| v.as_str()) == Some(reference);
-    let bases: std::collections::HashMap<String, &Vec<(String, serde_json::Value)>> =
-        runs.iter().filter(|r| is_ref(r)).map(|r| (key(r), r)).collect();
+    // Each reference run's cells by name (its first cell of a name, as a search finds it).
+    fn cells(r: &[(String, serde_json::Value)]) -> std::collections::HashMap<&str, &serde_json::Value> {
+        let mut by_name = std::collections::HashMap::new();
+        for (k, v) in r {
+            by_name.entry(k.as_str()).or_insert(v);
+        }
+        by_name
+    }
+    let bases: std::collections::HashMap<String, std::collections::HashMap<&str, &serde_json::Value>> =
+        runs.iter().filter(|r| is_ref(r)).map(|r| (key(r), cells(r))).collect();
     let mut out = Vec::new();
     for r in runs {
         if is_ref(r) {
@@ -806,7 +820,7 @@ fn delta_rows(runs: &[Vec<(String, serde_json::Value)>], reference: &str) -> Vec
             "waviness",
         ];
         for (k, v) in r.iter().filter(|(k, _)| !DESCRIPTIVE.contains(&k.as_str())) {
-            if let (Some(a), Some(b)) = (v.as_f64(), get(base, k).and_then(|x| x.as_f64())) {
+            if let (Some(a), Some(b)) = (v.as_f64(), base.get(k.as_str()).and_then(|x| x.as_f64())) {
                 let d = if b != 0.0 { 100.0 * (a / b - 1.0) } else { f64::NAN };
                 row.push((format!("delta_{k}_pct"), json!(d)));
             }
@@ -1090,13 +1104,20 @@ impl Batch {
         let mut segments = Vec::new();
         let mut failed = Vec::new();
         let mut warnings = Vec::new();
-        for (i, key) in keys.iter().enumerate() {
-            let f = read_job(&self.job_path(i), key).ok_or_else(|| {
-                Error::output(
-                    format!("batch job {i}"),
-                    "its result file is missing or unreadable after the run",
-                )
-            })?;
+        // The job files read and parsed on all cores, then taken in job order.
+        let indices: Vec<usize> = (0..keys.len()).collect();
+        let files = indices
+            .par_iter()
+            .map(|&i| {
+                read_job(&self.job_path(i), &keys[i]).ok_or_else(|| {
+                    Error::output(
+                        format!("batch job {i}"),
+                        "its result file is missing or unreadable after the run",
+                    )
+                })
+            })
+            .collect::<Result<Vec<_>, Error>>()?;
+        for (i, f) in files.into_iter().enumerate() {
             let name = self.job_name(i);
             if let Some(e) = f.error {
                 failed.push((name.clone(), e));
