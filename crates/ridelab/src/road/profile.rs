@@ -205,8 +205,10 @@ impl Profile {
             return track[0];
         }
         // `u > 0` here, so truncation is the floor (and needs no call to libm's `floor` on
-        // targets without a rounding instruction); a NaN reads as 0 either way.
-        let i = u as usize;
+        // targets without a rounding instruction); a NaN reads as 0 either way. Through `i64`:
+        // one conversion instruction on x86-64 (to `u64` takes a branch for values past 2⁶³),
+        // and the same index for every `u` (past 2⁶³ both saturate beyond the last point).
+        let i = u as i64 as usize;
         // `i ≥ len − 1`, not `i + 1 ≥ len`: a distance far beyond the end saturates `i`.
         if i >= track.len() - 1 {
             return track[track.len() - 1];
