@@ -1127,28 +1127,41 @@ impl Batch {
             segments.extend(f.segments);
         }
         let n_runs = runs.len();
-        let mut written = Vec::new();
-        let mut tables = Vec::new();
-        for (name, rows) in [
-            ("runs", &runs),
-            ("segments", &segments),
-            ("deltas", &delta_rows(&runs, &self.manifest.contacts[0])),
-        ] {
-            if rows.is_empty() {
-                continue;
-            }
-            let t = rows_table(rows);
-            for format in [TableFormat::Csv, TableFormat::Parquet] {
-                #[cfg(not(feature = "parquet"))]
-                if format == TableFormat::Parquet {
-                    continue;
-                }
-                let path = self.out_dir.join(format!("{name}.{}", format.extension()));
-                t.write(&path, format)?;
-                written.push(path);
-            }
-            tables.push((name.to_string(), t));
-        }
+        let deltas = delta_rows(&runs, &self.manifest.contacts[0]);
+        let named: Vec<(&str, &[Vec<(String, serde_json::Value)>])> = [
+            ("runs", &runs[..]),
+            ("segments", &segments[..]),
+            ("deltas", &deltas[..]),
+        ]
+        .into_iter()
+        .filter(|(_, rows)| !rows.is_empty())
+        .collect();
+        let tables: Vec<(String, Table)> = named
+            .par_iter()
+            .map(|&(name, rows)| (name.to_string(), rows_table(rows)))
+            .collect();
+        let formats: &[TableFormat] = if cfg!(feature = "parquet") {
+            &[TableFormat::Csv, TableFormat::Parquet]
+        } else {
+            &[TableFormat::Csv]
+        };
+        // Every table in every format, written on all cores (each file on its own path, each
+        // written whole or not at all), listed and failing in this order.
+        let files: Vec<(&Table, TableFormat, PathBuf)> = tables
+            .iter()
+            .flat_map(|(name, t)| {
+                formats
+                    .iter()
+                    .map(move |&format| (t, format, self.out_dir.join(format!("{name}.{}", format.extension()))))
+            })
+            .collect();
+        files
+            .par_iter()
+            .map(|(t, format, path)| t.write(path, *format))
+            .collect::<Vec<_>>()
+            .into_iter()
+            .collect::<Result<(), Error>>()?;
+        let mut written: Vec<_> = files.into_iter().map(|(_, _, path)| path).collect();
         let mut fails = String::from("job,error\n");
         for (j, e) in &failed {
             fails += &format!("\"{}\",\"{}\"\n", j.replace('"', "'"), e.replace('"', "'"));
