@@ -1128,14 +1128,10 @@ impl Batch {
         }
         let n_runs = runs.len();
         let deltas = delta_rows(&runs, &self.manifest.contacts[0]);
-        let named: Vec<(&str, &[Vec<(String, serde_json::Value)>])> = [
-            ("runs", &runs[..]),
-            ("segments", &segments[..]),
-            ("deltas", &deltas[..]),
-        ]
-        .into_iter()
-        .filter(|(_, rows)| !rows.is_empty())
-        .collect();
+        let named: Vec<(&str, &Rows)> = [("runs", &runs), ("segments", &segments), ("deltas", &deltas)]
+            .into_iter()
+            .filter(|(_, rows)| !rows.is_empty())
+            .collect();
         let tables: Vec<(String, Table)> = named
             .par_iter()
             .map(|&(name, rows)| (name.to_string(), rows_table(rows)))
