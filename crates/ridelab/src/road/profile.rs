@@ -207,8 +207,12 @@ impl Profile {
         // `u > 0` here, so truncation is the floor (and needs no call to libm's `floor` on
         // targets without a rounding instruction); a NaN reads as 0 either way. Through `i64`:
         // one conversion instruction on x86-64 (to `u64` takes a branch for values past 2⁶³),
-        // and the same index for every `u` (past 2⁶³ both saturate beyond the last point).
+        // and the same index for every `u` (past 2⁶³ both saturate beyond the last point). On
+        // a 32-bit target `i64 → usize` would wrap, so the conversion saturates there directly.
+        #[cfg(target_pointer_width = "64")]
         let i = u as i64 as usize;
+        #[cfg(not(target_pointer_width = "64"))]
+        let i = u as usize;
         // `i ≥ len − 1`, not `i + 1 ≥ len`: a distance far beyond the end saturates `i`.
         if i >= track.len() - 1 {
             return track[track.len() - 1];

@@ -1104,20 +1104,20 @@ impl Batch {
         let mut segments = Vec::new();
         let mut failed = Vec::new();
         let mut warnings = Vec::new();
-        // The job files read and parsed on all cores, then taken in job order.
+        // The job files read and parsed on all cores, then taken in job order (the first
+        // missing one named, whichever thread met it first).
         let indices: Vec<usize> = (0..keys.len()).collect();
-        let files = indices
+        let files: Vec<Option<JobFile>> = indices
             .par_iter()
-            .map(|&i| {
-                read_job(&self.job_path(i), &keys[i]).ok_or_else(|| {
-                    Error::output(
-                        format!("batch job {i}"),
-                        "its result file is missing or unreadable after the run",
-                    )
-                })
-            })
-            .collect::<Result<Vec<_>, Error>>()?;
+            .map(|&i| read_job(&self.job_path(i), &keys[i]))
+            .collect();
         for (i, f) in files.into_iter().enumerate() {
+            let f = f.ok_or_else(|| {
+                Error::output(
+                    format!("batch job {i}"),
+                    "its result file is missing or unreadable after the run",
+                )
+            })?;
             let name = self.job_name(i);
             if let Some(e) = f.error {
                 failed.push((name.clone(), e));
@@ -1127,37 +1127,28 @@ impl Batch {
             segments.extend(f.segments);
         }
         let n_runs = runs.len();
-        let deltas = delta_rows(&runs, &self.manifest.contacts[0]);
-        let named: Vec<(&str, &Rows)> = [("runs", &runs), ("segments", &segments), ("deltas", &deltas)]
-            .into_iter()
-            .filter(|(_, rows)| !rows.is_empty())
-            .collect();
-        let tables: Vec<(String, Table)> = named
-            .par_iter()
-            .map(|&(name, rows)| (name.to_string(), rows_table(rows)))
-            .collect();
-        let formats: &[TableFormat] = if cfg!(feature = "parquet") {
-            &[TableFormat::Csv, TableFormat::Parquet]
-        } else {
-            &[TableFormat::Csv]
-        };
-        // Every table in every format, written on all cores (each file on its own path, each
-        // written whole or not at all), listed and failing in this order.
-        let files: Vec<(&Table, TableFormat, PathBuf)> = tables
-            .iter()
-            .flat_map(|(name, t)| {
-                formats
-                    .iter()
-                    .map(move |&format| (t, format, self.out_dir.join(format!("{name}.{}", format.extension()))))
-            })
-            .collect();
-        files
-            .par_iter()
-            .map(|(t, format, path)| t.write(path, *format))
-            .collect::<Vec<_>>()
-            .into_iter()
-            .collect::<Result<(), Error>>()?;
-        let mut written: Vec<_> = files.into_iter().map(|(_, _, path)| path).collect();
+        let mut written = Vec::new();
+        let mut tables = Vec::new();
+        for (name, rows) in [
+            ("runs", &runs),
+            ("segments", &segments),
+            ("deltas", &delta_rows(&runs, &self.manifest.contacts[0])),
+        ] {
+            if rows.is_empty() {
+                continue;
+            }
+            let t = rows_table(rows);
+            for format in [TableFormat::Csv, TableFormat::Parquet] {
+                #[cfg(not(feature = "parquet"))]
+                if format == TableFormat::Parquet {
+                    continue;
+                }
+                let path = self.out_dir.join(format!("{name}.{}", format.extension()));
+                t.write(&path, format)?;
+                written.push(path);
+            }
+            tables.push((name.to_string(), t));
+        }
         let mut fails = String::from("job,error\n");
         for (j, e) in &failed {
             fails += &format!("\"{}\",\"{}\"\n", j.replace('"', "'"), e.replace('"', "'"));
@@ -1251,6 +1242,34 @@ mod tests {
             missing.contains("neither a built-in model nor an existing file"),
             "{missing}"
         );
+    }
+
+    /// The job files are read on all cores, but a missing one is named as the loop in job order
+    /// named it: the first, whichever thread meets a missing file first.
+    #[test]
+    fn a_missing_job_file_is_named_first_in_job_order() {
+        let dir = std::env::temp_dir().join(format!("ridelab-assemble-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let manifest = dir.join("batch.toml");
+        std::fs::write(
+            &manifest,
+            "vehicles = [\"golden-car\"]\nspeeds_kmh = [60]\n[[synthetic]]\nclass = \"B\"\ncount = 8\nlength_m = 40\nspacing_m = 0.05\nseed = 1\n",
+        )
+        .unwrap();
+        let (m, base) = Manifest::read(&manifest).unwrap();
+        let out = dir.join("out");
+        let summary = run_batch(&m, &base, &out, &|_, _| {}).unwrap();
+        assert_eq!((summary.jobs, summary.failed.len()), (8, 0));
+        let batch = Batch::new(&m, &base, &out).unwrap();
+        let keys = batch.prepare().unwrap();
+        for i in [6, 2, 5] {
+            std::fs::remove_file(batch.job_path(i)).unwrap();
+        }
+        for _ in 0..20 {
+            let e = batch.assemble(&keys, 0).unwrap_err().to_string();
+            assert!(e.contains("batch job 2:"), "{e}");
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

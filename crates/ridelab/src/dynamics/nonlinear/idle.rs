@@ -319,8 +319,10 @@ pub struct IdleCheck {
 /// For `s > 0` the computed margin `fl(c + fl(s·y))` is non-decreasing in `y` (each rounding
 /// is monotone), so the outputs where it is below zero are all those below one float: `lo`, the
 /// least `y` at which the margin holds, found from `−c/s` by steps of one ulp. For `s < 0` it
-/// is non-increasing and `hi` the largest. A margin that is a negative constant (`s = 0`) is
-/// spent for every finite output: `lo = +∞`. Several margins on one output (a strut's two
+/// is non-increasing and `hi` the largest. A constant margin (`s = 0`) that holds is left
+/// out; a negative or NaN constant, or an infinite scale, has no bounds with its verdict (it is
+/// spent at finite outputs and not at infinite ones): such margins are checked one by one.
+/// Several margins on one output (a strut's two
 /// stops) intersect; an output no margin reads is bounded by `±∞`. A NaN output is within its
 /// bounds, as `c + s·NaN < 0` is false. A grid point is then checked by two comparisons per
 /// output and no branch (the compiler's vector lanes along the outputs), where the margins
@@ -346,11 +348,17 @@ impl Bounds {
         for &(c, s, r) in margins {
             let holds = |y: f64| c + s * y >= 0.0;
             if s == 0.0 {
-                // A negative constant (the others are left out): spent at every finite output.
-                if c < 0.0 {
-                    b.lo[r] = f64::INFINITY;
+                // A constant: never spent when `c ≥ 0` (`c + 0·(±∞)` is NaN, not below zero:
+                // left out). A negative one is spent at every finite output but not at `±∞`,
+                // which no bounds can say: checked one by one.
+                if c < 0.0 || c.is_nan() {
+                    return None;
                 }
                 continue;
+            }
+            if !s.is_finite() {
+                // `∞·0` is NaN: the margin is not monotone in the output.
+                return None;
             }
             // Towards the side where the margin holds: up for `s > 0`, down for `s < 0`.
             let step = |y: f64, up: bool| if up { y.next_up() } else { y.next_down() };
@@ -664,9 +672,19 @@ mod tests {
             }
         }
         assert!(tried > 300_000);
-        let constant = Bounds::new(&[(-0.5, 0.0, 0)], 1).unwrap();
-        for y in [0.0, 1e300, -1e300, 7.0] {
-            assert!(constant.spent(&[y]));
+        // A constant margin that holds is never spent (`c + 0·(±∞)` is NaN); one that does
+        // not, and an infinite scale (`∞·0` is NaN), have no bounds of their verdict.
+        let holding = Bounds::new(&[(0.5, 0.0, 0)], 1).unwrap();
+        for y in [0.0, 1e300, -1e300, f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+            assert_eq!(holding.spent(&[y]), 0.5 + 0.0 * y < 0.0, "{y}");
+        }
+        for margin in [
+            (-0.5, 0.0, 0),
+            (f64::NAN, 0.0, 0),
+            (1.0, f64::INFINITY, 0),
+            (1.0, f64::NEG_INFINITY, 0),
+        ] {
+            assert!(Bounds::new(&[margin], 1).is_none(), "{margin:?}");
         }
         assert!(
             Bounds::new(&[(0.5, 1e-320, 0)], 1).is_none(),
