@@ -253,6 +253,20 @@ mod tests {
     use super::*;
     use crate::comfort::{WeightingName, evaluate_weighted};
 
+    /// The time-domain quantities of `e` are those of `want` to the bit.
+    fn same_time_domain_bits(label: &str, e: &Evaluation, want: &Evaluation) {
+        for (name, a, b) in [
+            ("aw_time", e.aw_time_m_s2, want.aw_time_m_s2),
+            ("vdv", e.vdv_m_s175, want.vdv_m_s175),
+            ("mtvv", e.mtvv_m_s2, want.mtvv_m_s2),
+            ("mtvv_exp", e.mtvv_exp_m_s2, want.mtvv_exp_m_s2),
+            ("peak", e.peak_m_s2, want.peak_m_s2),
+            ("crest", e.crest_factor, want.crest_factor),
+        ] {
+            assert_eq!(a.to_bits(), b.to_bits(), "{label} {name}: {a} against {b}");
+        }
+    }
+
     /// A ride-like seat signal: a decaying 1.3 Hz body mode, a 9 Hz wheel-hop component, a shock
     /// (up and down) at 6 s and a little broadband content, mean below the offset.
     fn signal(n: usize, fs_hz: f64) -> Vec<f64> {
@@ -298,16 +312,7 @@ mod tests {
             assert_eq!(kept.unwrap(), weighted, "{w:?}: the weighted signal");
             assert_eq!(e.aw_method, AwMethod::Sections);
             assert_eq!(e.aw_m_s2, whole.aw_time_m_s2, "{w:?}: a_w is the sections'");
-            for (name, a, b) in [
-                ("aw_time", e.aw_time_m_s2, whole.aw_time_m_s2),
-                ("vdv", e.vdv_m_s175, whole.vdv_m_s175),
-                ("mtvv", e.mtvv_m_s2, whole.mtvv_m_s2),
-                ("mtvv_exp", e.mtvv_exp_m_s2, whole.mtvv_exp_m_s2),
-                ("peak", e.peak_m_s2, whole.peak_m_s2),
-                ("crest", e.crest_factor, whole.crest_factor),
-            ] {
-                assert_eq!(a.to_bits(), b.to_bits(), "{w:?} {name}: {a} against {b}");
-            }
+            same_time_domain_bits(&format!("{w:?}"), &e, &whole);
             assert_eq!((e.aw_band_m_s2, e.bands.len()), (None, 0));
             assert_eq!(e.msdv_m_s15.is_some(), w == WeightingName::Wf);
             assert_eq!(e.warnings, whole.warnings);
@@ -367,16 +372,8 @@ mod tests {
             for (name, stream) in [("together", together), ("half together", continued)] {
                 let (e, kept) = stream.finish_with_mean().unwrap();
                 assert_eq!(kept, want_signal, "seat {r} {name}: the weighted signal");
-                for (q, a, b) in [
-                    ("aw", e.aw_m_s2, want.aw_m_s2),
-                    ("vdv", e.vdv_m_s175, want.vdv_m_s175),
-                    ("mtvv", e.mtvv_m_s2, want.mtvv_m_s2),
-                    ("mtvv_exp", e.mtvv_exp_m_s2, want.mtvv_exp_m_s2),
-                    ("peak", e.peak_m_s2, want.peak_m_s2),
-                    ("crest", e.crest_factor, want.crest_factor),
-                ] {
-                    assert_eq!(a.to_bits(), b.to_bits(), "seat {r} {name} {q}: {a} against {b}");
-                }
+                assert_eq!(e.aw_m_s2.to_bits(), want.aw_m_s2.to_bits(), "seat {r} {name} aw");
+                same_time_domain_bits(&format!("seat {r} {name}"), &e, &want);
             }
         }
     }
