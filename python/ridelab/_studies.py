@@ -57,6 +57,7 @@ def sweep(
     contact: str | Sequence[str] = "point",
     set: str = "auto",
     dt_s: float = DEFAULT_DT_S,
+    aw_method: str = "sections",
 ):
     """Every point of a parameter grid × speeds × contact models, one ride each, in parallel
     (``ridelab sweep``).
@@ -79,6 +80,10 @@ def sweep(
         Parameter set: a name, or ``"auto"`` for the set whose speed range holds each speed.
     dt_s : float
         Simulation step, s.
+    aw_method : str
+        How each seat's a_w is obtained (``--aw-method``; see :func:`ridelab.ride`):
+        ``"sections"`` (as simulated, nothing kept) or ``"exact"`` (the exact frequency-domain
+        weighting).
 
     Returns
     -------
@@ -91,7 +96,7 @@ def sweep(
     """
     v, r = _vehicle(vehicle), _road(road)
     columns = _ridelab.sweep(
-        v._h, r._h, _params(params, False), _list(speed_kmh, float), _list(contact, str), set, float(dt_s)
+        v._h, r._h, _params(params, False), _list(speed_kmh, float), _list(contact, str), set, float(dt_s), str(aw_method)
     )
     return _frame(columns)
 
@@ -134,6 +139,7 @@ def optimise(
     set: str = "auto",
     dt_s: float = DEFAULT_DT_S,
     max_iters: int = 300,
+    aw_method: str = "sections",
 ) -> OptimiseResult:
     """Minimise a metric over parameter bounds under upper limits on others (``ridelab
     optimise``): the Nelder–Mead simplex (``argmin``) in the unit box of the bounds, bounds and
@@ -153,7 +159,7 @@ def optimise(
     constraints : sequence of str or dict
         ``"METRIC<=LIMIT"`` strings or ``{METRIC: LIMIT}``: upper limits on the metric's largest
         value over the runs.
-    speed_kmh, contact, set, dt_s
+    speed_kmh, contact, set, dt_s, aw_method
         As :func:`sweep`.
     max_iters : int
         Iteration limit of the simplex.
@@ -178,6 +184,7 @@ def optimise(
         set,
         float(dt_s),
         int(max_iters),
+        str(aw_method),
     )
     # In the order of the bounds (JSON objects may come back with their keys sorted).
     names = d["parameters"]
@@ -251,6 +258,7 @@ def calibrate(
     contact: str = "point",
     set: str = "auto",
     dt_s: float = DEFAULT_DT_S,
+    aw_method: str = "sections",
 ) -> CalibrationResult:
     """Fit parameters to measured metrics or time histories by least squares (``ridelab
     calibrate``): Levenberg–Marquardt (MINPACK's algorithm) in the logarithms of the
@@ -281,8 +289,8 @@ def calibrate(
         Fit only the measurements with ``LO ≤ speed_kmh ≤ HI`` (km/h).
     contact : str
         One contact model.
-    set, dt_s
-        As :func:`sweep`.
+    set, dt_s, aw_method
+        As :func:`sweep` (``aw_method`` for measured a_w values).
 
     Returns
     -------
@@ -318,6 +326,7 @@ def calibrate(
         contact,
         set,
         float(dt_s),
+        str(aw_method),
     )
     parameters = _frame(
         [

@@ -52,6 +52,30 @@ def test_sweep_equals_the_cli(cli):
     assert n == len(runs) * (2 + 1 + len(metrics))
 
 
+def test_sweep_weights_the_seats_by_the_method_asked_for_as_the_cli_and_a_ride_do(cli, tmp_path):
+    path = str(tmp_path / "road.csv")
+    cli("road", "generate", "--class", "C", "--length", "120", "--seed", "3", "--tracks", "2", "-o", path)
+    road = ridelab.Road.from_file(path)
+    seen = {}
+    for method in ["sections", "exact"]:
+        doc = json.loads(
+            cli("sweep", "planar-12dof-iso5982", "--road", path, "--param", "front_c=2842", "--speed", "80",
+                "--aw-method", method, "--format", "json")
+        )
+        assert doc["aw_method"] == method
+        df = ridelab.sweep("planar-12dof-iso5982", road, {"front_c": [2842.0]}, speed_kmh=80, aw_method=method)
+        seats = ridelab.ride("planar-12dof-iso5982", road, speed_kmh=80, aw_method=method).seats
+        assert len(seats) == 2
+        for seat in seats.to_dict("records"):
+            name = f"{seat['name']}.aw_m_s2"
+            assert df[name].iloc[0] == doc["runs"][0]["metrics"][name] == seat["aw_m_s2"], (method, name)
+        seen[method] = df["driver_seat_acceleration.aw_m_s2"].iloc[0]
+    assert seen["sections"] != seen["exact"]
+    assert abs(seen["sections"] / seen["exact"] - 1) < 5e-3
+    with pytest.raises(ValueError, match="aw_method 'fft': give 'sections' or 'exact'"):
+        ridelab.sweep("planar-12dof-iso5982", road, {"front_c": [2842.0]}, speed_kmh=80, aw_method="fft")
+
+
 def test_optimise_equals_the_cli(cli):
     args = ["--bump", BUMP, "--speed", "30,50", "--param", "suspension_c=500:4000", "--param", "suspension_k=10000:30000"]
     objective, constraint = "body_acceleration.rms", "suspension_deflection.peak<=0.05"

@@ -957,6 +957,16 @@ impl RidesHandle {
     }
 }
 
+/// How each seat's a_w is obtained, from its name (`aw_method=` of `ride`, `sweep`, `optimise`
+/// and `calibrate`).
+fn aw_method(name: &str) -> PyResult<ridelab::comfort::AwMethod> {
+    ridelab::comfort::AwMethod::parse(name).ok_or_else(|| {
+        to_py(Error::InvalidRequest(format!(
+            "aw_method '{name}': give 'sections' or 'exact'"
+        )))
+    })
+}
+
 /// Rides of `vehicle` over `road`: every speed with every contact model, as one [`Plan`], its
 /// jobs run in parallel (rayon) with the GIL released.
 #[pyfunction]
@@ -977,11 +987,7 @@ fn ride_py(
     vehicle_name: String,
     road_name: String,
 ) -> PyResult<RidesHandle> {
-    let aw_method = ridelab::comfort::AwMethod::parse(aw_method).ok_or_else(|| {
-        to_py(Error::InvalidRequest(format!(
-            "aw_method '{aw_method}': give 'sections' or 'exact'"
-        )))
-    })?;
+    let aw_method = self::aw_method(aw_method)?;
     let mut models = Vec::new();
     for c in &contacts {
         models.extend(Contact::parse_list(c).map_err(to_py)?);

@@ -107,7 +107,7 @@ fn number_map<'a>(names: impl IntoIterator<Item = &'a String>, values: &[f64]) -
 /// Every run of a parameter grid × speeds × contact models ([`sweep_model`]): the columns of
 /// [`sweep_table`] (parameters, `speed_kmh`, `contact`, `set`, every metric).
 #[pyfunction]
-#[pyo3(signature = (vehicle, road, params, speeds_kmh, contacts, set, dt_s))]
+#[pyo3(signature = (vehicle, road, params, speeds_kmh, contacts, set, dt_s, aw_method))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn sweep<'py>(
     py: Python<'py>,
@@ -118,7 +118,9 @@ pub(crate) fn sweep<'py>(
     contacts: Vec<String>,
     set: &str,
     dt_s: f64,
+    aw_method: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let aw_method = crate::aw_method(aw_method)?;
     let grid = grid(py, &params)?;
     let contacts = contact_models(&contacts)?;
     let set = SetRule::parse(set);
@@ -132,6 +134,7 @@ pub(crate) fn sweep<'py>(
                 &speeds_kmh,
                 &contacts,
                 dt_s,
+                aw_method,
                 &|| {},
             )
         })
@@ -148,7 +151,7 @@ pub(crate) fn sweep<'py>(
 
 /// An optimisation ([`run_optimise`]), as `ridelab optimise --format json` prints it.
 #[pyfunction]
-#[pyo3(signature = (vehicle, road, params, objective, constraints, speeds_kmh, contacts, set, dt_s, max_iters))]
+#[pyo3(signature = (vehicle, road, params, objective, constraints, speeds_kmh, contacts, set, dt_s, max_iters, aw_method))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn optimise<'py>(
     py: Python<'py>,
@@ -162,7 +165,9 @@ pub(crate) fn optimise<'py>(
     set: &str,
     dt_s: f64,
     max_iters: u64,
+    aw_method: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let aw_method = crate::aw_method(aw_method)?;
     let bounds = bounds(&params)?;
     let constraints = self::constraints(&constraints)?;
     let contacts = contact_models(&contacts)?;
@@ -173,6 +178,7 @@ pub(crate) fn optimise<'py>(
         speeds_kmh: &speeds_kmh,
         contacts: &contacts,
         dt_s,
+        aw_method,
         bounds: &bounds,
         objective,
         constraints: &constraints,
@@ -240,7 +246,7 @@ fn measurements_of(py: Python<'_>, columns: &Bound<'_, PyDict>) -> PyResult<Vec<
 /// `ridelab calibrate --format json` and, for signals too, the correlation and the singular
 /// values.
 #[pyfunction]
-#[pyo3(signature = (vehicle, road, params, measured_path, measured_columns, signals_path, signals_text, speed_kmh, max_lag_s, speed_range, contact, set, dt_s))]
+#[pyo3(signature = (vehicle, road, params, measured_path, measured_columns, signals_path, signals_text, speed_kmh, max_lag_s, speed_range, contact, set, dt_s, aw_method))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn calibrate<'py>(
     py: Python<'py>,
@@ -257,7 +263,9 @@ pub(crate) fn calibrate<'py>(
     contact: &str,
     set: &str,
     dt_s: f64,
+    aw_method: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let aw_method = crate::aw_method(aw_method)?;
     let bounds = bounds(&params)?;
     let contact = Contact::parse(contact).map_err(to_py)?;
     let plan = CalibratePlan {
@@ -266,6 +274,7 @@ pub(crate) fn calibrate<'py>(
         road: &road.road,
         contact,
         dt_s,
+        aw_method,
         bounds: &bounds,
     };
     let correlation = |c: &Calibration| -> Value {

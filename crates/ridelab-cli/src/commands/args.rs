@@ -71,6 +71,24 @@ pub struct ModelArgs {
     pub set: Option<String>,
 }
 
+/// How each seat's a_w is obtained, for a command that drives.
+#[derive(clap::Args, Clone)]
+pub struct AwMethodArgs {
+    /// How each seat's a_w is obtained: `sections` weights the seat signals by the ISO 2631-1
+    /// second-order sections as they are simulated and keeps nothing (memory independent of the
+    /// road's length); `exact` keeps them for the exact frequency-domain weighting and the band
+    /// method.
+    #[arg(long, default_value = "sections", value_parser = ["sections", "exact"])]
+    pub aw_method: String,
+}
+
+impl AwMethodArgs {
+    /// The method.
+    pub fn method(&self) -> ridelab::comfort::AwMethod {
+        ridelab::comfort::AwMethod::parse(&self.aw_method).expect("clap accepts only the methods' names")
+    }
+}
+
 /// The time step of a simulation.
 #[derive(clap::Args, Clone)]
 pub struct StepArgs {

@@ -1,6 +1,6 @@
 //! `ridelab calibrate`: fit parameters to measured metrics or time histories.
 
-use super::args::{Format, FormatArgs, RoadArgs, StepArgs, VehicleArgs};
+use super::args::{AwMethodArgs, Format, FormatArgs, RoadArgs, StepArgs, VehicleArgs};
 use super::study::{check_speeds, road};
 use crate::table::{num, render};
 use ridelab::Error;
@@ -39,6 +39,8 @@ pub struct Args {
     pub vehicle: VehicleArgs,
     #[command(flatten)]
     pub step: StepArgs,
+    #[command(flatten)]
+    pub aw: AwMethodArgs,
     #[command(flatten)]
     pub output: FormatArgs,
 }
@@ -142,6 +144,7 @@ pub fn calibrate(a: &Args) -> anyhow::Result<()> {
         road: &road,
         contact: a.contact,
         dt_s: a.step.dt_s(),
+        aw_method: a.aw.method(),
         bounds,
     };
     let MeasuredFit {
@@ -154,7 +157,7 @@ pub fn calibrate(a: &Args) -> anyhow::Result<()> {
     match a.output.format {
         Format::Json => super::print_json(&json!({
             "vehicle": a.vehicle.vehicle, "measured": measured_path, "termination": c.termination, "evaluations": c.evaluations,
-            "rss": c.rss,
+            "rss": c.rss, "aw_method": a.aw.method().as_str(),
             "parameters": parameters_json(&c, &start, bounds),
             "correlation": c.correlation.iter().map(|r| r.iter().map(|v| if v.is_finite() { json!(v) } else { json!(null) }).collect::<Vec<_>>()).collect::<Vec<_>>(),
             "singular_values": c.singular_values,
@@ -211,6 +214,7 @@ fn calibrate_signals(a: &Args, path: &str) -> anyhow::Result<()> {
         road: &road,
         contact: a.contact,
         dt_s: a.step.dt_s(),
+        aw_method: a.aw.method(),
         bounds,
     };
     let SignalsFit {

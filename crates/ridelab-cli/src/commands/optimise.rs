@@ -1,6 +1,6 @@
 //! `ridelab optimise`: minimise a metric within bounds under constraints.
 
-use super::args::{ContactArgs, Format, FormatArgs, RoadArgs, SpeedArgs, StepArgs, VehicleArgs};
+use super::args::{AwMethodArgs, ContactArgs, Format, FormatArgs, RoadArgs, SpeedArgs, StepArgs, VehicleArgs};
 use super::study::{check_speeds, road};
 use crate::table::{num, render};
 use ridelab::ride::SetRule;
@@ -25,6 +25,8 @@ pub struct Args {
     pub vehicle: VehicleArgs,
     #[command(flatten)]
     pub step: StepArgs,
+    #[command(flatten)]
+    pub aw: AwMethodArgs,
     /// The metric to minimise, e.g. driver_seat_acceleration.aw_m_s2.
     #[arg(long)]
     pub objective: String,
@@ -54,6 +56,7 @@ pub fn optimise(a: &Args) -> anyhow::Result<()> {
         speeds_kmh,
         contacts,
         dt_s: a.step.dt_s(),
+        aw_method: a.aw.method(),
         bounds,
         objective,
         constraints: &a.constraints,
@@ -66,6 +69,7 @@ pub fn optimise(a: &Args) -> anyhow::Result<()> {
     match a.output.format {
         Format::Json => super::print_json(&json!({
             "vehicle": a.vehicle.vehicle, "objective": objective, "objective_value": o.objective,
+            "aw_method": a.aw.method().as_str(),
             "optimum": bounds.iter().zip(&o.params).map(|(b, v)| (b.name.clone(), json!(v))).collect::<serde_json::Map<_, _>>(),
             "start": bounds.iter().zip(&start).map(|(b, v)| (b.name.clone(), json!(v))).collect::<serde_json::Map<_, _>>(),
             "feasible": o.feasible, "active_constraints": o.active_constraints, "at_bounds": o.at_bounds,

@@ -1,6 +1,8 @@
 //! `ridelab ride`: a vehicle over a bump at one or more speeds.
 
-use super::args::{ContactArgs, Format, FormatArgs, OutFormat, RoadArgs, SpeedArgs, StepArgs, VehicleArgs};
+use super::args::{
+    AwMethodArgs, ContactArgs, Format, FormatArgs, OutFormat, RoadArgs, SpeedArgs, StepArgs, VehicleArgs,
+};
 use super::study::RoadInput;
 use crate::table::render;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -56,12 +58,8 @@ pub struct Args {
     /// File format of the --out tables.
     #[arg(long, value_enum, default_value = "csv")]
     pub out_format: OutFormat,
-    /// How each seat's a_w is obtained: `sections` weights the seat signals by the ISO 2631-1
-    /// second-order sections as they are simulated and keeps nothing (memory independent of the
-    /// road's length); `exact` keeps them for the exact frequency-domain weighting and the band
-    /// method.
-    #[arg(long, default_value = "sections", value_parser = ["sections", "exact"])]
-    pub aw_method: String,
+    #[command(flatten)]
+    pub aw: AwMethodArgs,
     #[command(flatten)]
     pub output: FormatArgs,
 }
@@ -156,7 +154,7 @@ pub fn execute(a: &Args) -> anyhow::Result<Done> {
         segment_m,
         record,
         linear: a.linear,
-        aw_method: ridelab::comfort::AwMethod::parse(&a.aw_method).expect("clap accepts only the methods' names"),
+        aw_method: a.aw.method(),
     };
     // Every job's vehicle and road, made before any run so that a bad request fails at once.
     let (jobs, warnings) = plan.jobs()?;

@@ -1,6 +1,6 @@
 //! `ridelab sweep`: a parameter grid × speeds × contact models, table and plots.
 
-use super::args::{ContactArgs, Format, FormatArgs, RoadArgs, SpeedArgs, StepArgs, VehicleArgs};
+use super::args::{AwMethodArgs, ContactArgs, Format, FormatArgs, RoadArgs, SpeedArgs, StepArgs, VehicleArgs};
 use super::study::{bar, check_speeds, road};
 use crate::table::{num, render};
 use ridelab::Error;
@@ -28,6 +28,8 @@ pub struct Args {
     pub vehicle: VehicleArgs,
     #[command(flatten)]
     pub step: StepArgs,
+    #[command(flatten)]
+    pub aw: AwMethodArgs,
     /// Metrics to print and plot, comma-separated (default: seat a_w and tyre force r.m.s.).
     #[arg(long, value_delimiter = ',')]
     pub metric: Vec<String>,
@@ -54,10 +56,17 @@ pub fn sweep(a: &Args) -> anyhow::Result<()> {
     let n_runs = ridelab::study::sweep::grid_points(grid).len() * speeds_kmh.len() * contacts.len();
     let progress = bar(n_runs, "runs");
     let started = std::time::Instant::now();
-    let runs =
-        ridelab::study::sweep::sweep_model(&doc, &set, &road, grid, speeds_kmh, contacts, a.step.dt_s(), &|| {
-            progress.inc(1)
-        })?;
+    let runs = ridelab::study::sweep::sweep_model(
+        &doc,
+        &set,
+        &road,
+        grid,
+        speeds_kmh,
+        contacts,
+        a.step.dt_s(),
+        a.aw.method(),
+        &|| progress.inc(1),
+    )?;
     progress.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     let table = ridelab::study::sweep::sweep_table(grid, &runs);
@@ -100,6 +109,7 @@ pub fn sweep(a: &Args) -> anyhow::Result<()> {
     match a.output.format {
         Format::Json => super::print_json(&json!({
             "vehicle": a.vehicle.vehicle, "runs_count": runs.len(), "elapsed_s": elapsed,
+            "aw_method": a.aw.method().as_str(),
             "parameters": grid.iter().map(|g| &g.name).collect::<Vec<_>>(),
             "runs": runs.iter().map(|r| json!({
                 "params": grid.iter().zip(&r.params).map(|(g, v)| (g.name.clone(), json!(v))).collect::<serde_json::Map<_, _>>(),

@@ -54,3 +54,40 @@ fn sweep_points_equal_single_rides_and_tables_and_plots_are_written() {
         .fails(2, &["metric 'nope'"]);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_sweep_weights_the_seats_by_the_method_asked_for_as_a_ride_does() {
+    // `--aw-method` of sweep is ride's: each method's seat a_w of the sweep point is the ride's
+    // with that method, to the digit printed; the two differ.
+    let road = "class:C,seed=3,length=120";
+    let mut by_method = Vec::new();
+    for method in ["sections", "exact"] {
+        let swept = ridelab(&["sweep", "planar-12dof-iso5982"])
+            .opt("--road", road)
+            .opt("--speed", "80")
+            .opt("--param", "front_c=2842")
+            .opt("--aw-method", method)
+            .format_json();
+        assert_eq!(swept["aw_method"], method);
+        let ride = ridelab(&["ride", "planar-12dof-iso5982"])
+            .opt("--road", road)
+            .opt("--speed", "80")
+            .opt("--aw-method", method)
+            .format_json();
+        let seats = ride["runs"][0]["seats"].as_array().unwrap();
+        assert_eq!(seats.len(), 2);
+        for s in seats {
+            assert_eq!(s["aw_method"], method);
+            let name = format!("{}.aw_m_s2", s["name"].as_str().unwrap());
+            assert_eq!(swept["runs"][0]["metrics"][&name], s["aw_m_s2"], "{method}: {name}");
+        }
+        by_method.push(seats[0]["aw_m_s2"].as_f64().unwrap());
+    }
+    assert_ne!(by_method[0], by_method[1]);
+    ridelab(&["sweep", "planar-12dof-iso5982"])
+        .opt("--road", road)
+        .opt("--speed", "80")
+        .opt("--param", "front_c=2842")
+        .opt("--aw-method", "fft")
+        .fails(2, &["--aw-method", "sections", "exact"]);
+}

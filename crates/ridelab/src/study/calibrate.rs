@@ -19,6 +19,7 @@
 
 use super::Bound;
 use super::metrics::pick;
+use crate::comfort::AwMethod;
 use crate::comfort::record::Record as MeasuredRecord;
 use crate::error::Error;
 use crate::ride::{Record, Request, Road, SetRule};
@@ -543,6 +544,8 @@ pub struct CalibratePlan<'a> {
     pub contact: Contact,
     /// Simulation step, s.
     pub dt_s: f64,
+    /// How each seat's a_w is obtained (for measured a_w values).
+    pub aw_method: AwMethod,
     /// The parameters fitted and their bounds (LO > 0).
     pub bounds: &'a [Bound],
 }
@@ -586,6 +589,7 @@ pub fn calibrate_measured(plan: &CalibratePlan, measurements: &[Measurement]) ->
             &speeds,
             &[plan.contact],
             plan.dt_s,
+            plan.aw_method,
         )?;
         measurements
             .iter()

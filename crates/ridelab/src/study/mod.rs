@@ -18,6 +18,7 @@ pub mod metrics;
 pub mod optimise;
 pub mod sweep;
 
+use crate::comfort::AwMethod;
 use crate::error::Error;
 #[cfg(not(feature = "rayon"))]
 use crate::par::*;
@@ -187,7 +188,9 @@ pub struct RunMetrics {
 
 /// Every metric of the model with `overrides` (applied after the set `set` gives each speed)
 /// over `road` at each speed with each contact model (speeds outer, contact models inner), the
-/// runs in parallel: what optimisation and calibration evaluate at a parameter point.
+/// runs in parallel, each seat's a_w by `aw_method`: what optimisation and calibration evaluate
+/// at a parameter point.
+#[allow(clippy::too_many_arguments)]
 pub fn evaluate_runs(
     doc: &ModelDoc,
     set: &SetRule,
@@ -196,6 +199,7 @@ pub fn evaluate_runs(
     speeds_kmh: &[f64],
     contacts: &[Contact],
     dt_s: f64,
+    aw_method: AwMethod,
 ) -> Result<Vec<RunMetrics>, Error> {
     let jobs: Vec<(f64, Contact)> = speeds_kmh
         .iter()
@@ -205,7 +209,11 @@ pub fn evaluate_runs(
         .map(|&(speed_kmh, contact)| {
             let v = doc.resolve_with(&set.choice(speed_kmh), overrides)?;
             let p = road.profile_for(&v, speed_kmh)?;
-            let r = crate::ride::run(&Request::new(&v, &p, speed_kmh).contact(contact).dt_s(dt_s))?;
+            let request = Request::new(&v, &p, speed_kmh)
+                .contact(contact)
+                .dt_s(dt_s)
+                .aw_method(aw_method);
+            let r = crate::ride::run(&request)?;
             let mut metrics = ride_metrics(&r);
             metrics.extend(modal_metrics(&v)?);
             Ok(RunMetrics {

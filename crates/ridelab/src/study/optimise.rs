@@ -11,6 +11,7 @@
 
 use super::metrics::pick;
 use super::{Bound, RunMetrics};
+use crate::comfort::AwMethod;
 use crate::error::Error;
 use crate::ride::{Road, SetRule};
 use crate::road::contact::Contact;
@@ -326,6 +327,8 @@ pub struct OptimisePlan<'a> {
     pub contacts: &'a [Contact],
     /// Simulation step, s.
     pub dt_s: f64,
+    /// How each seat's a_w is obtained.
+    pub aw_method: AwMethod,
     /// The parameters optimised and their bounds.
     pub bounds: &'a [Bound],
     /// The metric minimised (its mean over the runs).
@@ -367,6 +370,7 @@ pub fn run_optimise(plan: &OptimisePlan) -> Result<PlannedOptimum, Error> {
             plan.speeds_kmh,
             plan.contacts,
             plan.dt_s,
+            plan.aw_method,
         )?;
         Ok(aggregate(&runs, plan.objective))
     };

@@ -5,6 +5,7 @@
 
 use super::ParamRange;
 use super::metrics::{modal_metrics, ride_metrics};
+use crate::comfort::AwMethod;
 use crate::error::Error;
 #[cfg(not(feature = "rayon"))]
 use crate::par::*;
@@ -33,6 +34,8 @@ pub struct SweepPlan<'a> {
     pub road: &'a (dyn Fn(&Vehicle, f64) -> Result<Profile, Error> + Sync),
     /// Simulation step, s.
     pub dt_s: f64,
+    /// How each seat's a_w is obtained.
+    pub aw_method: AwMethod,
 }
 
 /// One run of a sweep.
@@ -89,7 +92,11 @@ pub fn run_sweep(plan: &SweepPlan, progress: &(dyn Fn() + Sync)) -> Result<Vec<S
                 .collect();
             let v = plan.doc.resolve_with(&(plan.set)(speed), &overrides)?;
             let profile = (plan.road)(&v, speed)?;
-            let r = crate::ride::run(&Request::new(&v, &profile, speed).contact(contact).dt_s(plan.dt_s))?;
+            let request = Request::new(&v, &profile, speed)
+                .contact(contact)
+                .dt_s(plan.dt_s)
+                .aw_method(plan.aw_method);
+            let r = crate::ride::run(&request)?;
             let mut metrics = ride_metrics(&r);
             metrics.extend(modal_metrics(&v)?);
             progress();
@@ -146,8 +153,9 @@ pub fn check_sweep(doc: &ModelDoc, set: &SetRule, grid: &[ParamRange], speeds_km
 }
 
 /// Every point of `grid` × `speeds_kmh` × `contacts` of the model over `road` (each speed with
-/// the set `set` gives it), checked by [`check_sweep`] first; `progress` is called after each
-/// run. The runs are in the order of [`grid_points`], speeds, contact models.
+/// the set `set` gives it), each seat's a_w by `aw_method`, checked by [`check_sweep`] first;
+/// `progress` is called after each run. The runs are in the order of [`grid_points`], speeds,
+/// contact models.
 #[allow(clippy::too_many_arguments)]
 pub fn sweep_model(
     doc: &ModelDoc,
@@ -157,6 +165,7 @@ pub fn sweep_model(
     speeds_kmh: &[f64],
     contacts: &[Contact],
     dt_s: f64,
+    aw_method: AwMethod,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<SweepRun>, Error> {
     check_sweep(doc, set, grid, speeds_kmh)?;
@@ -170,6 +179,7 @@ pub fn sweep_model(
         contacts,
         road: &road_for,
         dt_s,
+        aw_method,
     };
     run_sweep(&plan, progress)
 }

@@ -37,6 +37,7 @@ fn sweep_on(
         contacts: &[Contact::Point],
         road: &road_for,
         dt_s: 1e-3,
+        aw_method: ridelab::comfort::AwMethod::Sections,
     };
     run_sweep(&plan, &|| {}).unwrap()
 }
@@ -367,4 +368,74 @@ fn measurement_files_are_read_with_comments_and_errors_name_line_and_column() {
         "{e}"
     );
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn sweeps_and_the_runs_optimisation_and_calibration_evaluate_weight_the_seats_by_the_method_asked_for() {
+    // Each seat's a_w of a sweep point and of the runs an optimisation or a calibration
+    // evaluates (`evaluate_runs`), with either method, is the single ride's with that method to
+    // the bit; the two methods differ by the sections' realisation error (under 0.5 %).
+    use ridelab::comfort::AwMethod;
+    use ridelab::ride::{Road, SetRule};
+    let doc = ridelab::vehicle::load("planar-12dof-iso5982").unwrap();
+    let (profile, _) = ridelab::road::synth::generate(&RoadSpec::class('C', 150.0, 0.05, 2, 3).unwrap()).unwrap();
+    let grid = [ParamRange::parse("front_c=2842").unwrap()];
+    let set = |_: f64| SetChoice::Base;
+    let road_for = |_: &ridelab::vehicle::Vehicle, _: f64| Ok(profile.clone());
+    let v = doc
+        .resolve_with(&SetChoice::Base, &[("front_c".into(), 2842.0)])
+        .unwrap();
+    let seats = |metrics: &[(String, f64)]| -> Vec<(String, f64)> {
+        metrics
+            .iter()
+            .filter(|(n, _)| n.ends_with(".aw_m_s2"))
+            .cloned()
+            .collect()
+    };
+    let mut by_method = Vec::new();
+    for aw_method in [AwMethod::Sections, AwMethod::Exact] {
+        let plan = SweepPlan {
+            doc: &doc,
+            set: &set,
+            grid: &grid,
+            speeds_kmh: &[80.0],
+            contacts: &[Contact::Point],
+            road: &road_for,
+            dt_s: 1e-3,
+            aw_method,
+        };
+        let swept = seats(&run_sweep(&plan, &|| {}).unwrap()[0].metrics);
+        let evaluated = ridelab::study::evaluate_runs(
+            &doc,
+            &SetRule::Base,
+            &[("front_c".into(), 2842.0)],
+            &Road::Profile(profile.clone()),
+            &[80.0],
+            &[Contact::Point],
+            1e-3,
+            aw_method,
+        )
+        .unwrap();
+        let single = ridelab::ride::run(&Request::new(&v, &profile, 80.0).aw_method(aw_method)).unwrap();
+        let want = seats(&ride_metrics(&single));
+        assert_eq!(want.len(), 2, "{want:?}");
+        for got in [&swept, &seats(&evaluated[0].metrics)] {
+            assert_eq!(got.len(), want.len());
+            for ((n, a), (m, b)) in got.iter().zip(&want) {
+                assert_eq!(
+                    (n, a.to_bits()),
+                    (m, b.to_bits()),
+                    "{aw_method:?}: {n} {a} against the ride's {b}"
+                );
+            }
+        }
+        by_method.push(want);
+    }
+    for ((name, sections), (_, exact)) in by_method[0].iter().zip(&by_method[1]) {
+        let rel = (sections / exact - 1.0).abs();
+        assert!(
+            rel > 0.0 && rel < 5e-3,
+            "{name}: sections {sections} against exact {exact}"
+        );
+    }
 }
