@@ -160,21 +160,10 @@ pub fn execute(a: &Args) -> anyhow::Result<Done> {
     let (jobs, warnings) = plan.jobs()?;
     // The report holds every run's series until it is written: bound their sum.
     if a.report.is_some() {
+        let exact = plan.aw_method == ridelab::comfort::AwMethod::Exact;
         let total: f64 = jobs
             .iter()
-            .map(|j| {
-                let (v, p) = (&j.vehicle, &j.road);
-                let steps = (p.length_m() - v.wheelbase_m()).max(0.0) / (j.speed_kmh / 3.6) / dt_s;
-                // Every output, each seat's weighted signal and each wheel's tyre force.
-                let seats = v.outputs.iter().filter(|o| o.weighting.is_some()).count();
-                ridelab::ride::memory_estimate_bytes(
-                    steps,
-                    v.outputs.len() + seats + v.wheels.len(),
-                    plan.aw_method == ridelab::comfort::AwMethod::Exact,
-                    v.wheels.len(),
-                    p.len(),
-                )
-            })
+            .map(|j| ridelab::ride::recorded_ride_bytes(&j.vehicle, &j.road, j.speed_kmh, dt_s, exact))
             .sum();
         ridelab::limits::ride_memory(total, &format!("--report over {} runs", jobs.len()))?;
     }

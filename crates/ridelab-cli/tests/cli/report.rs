@@ -80,6 +80,20 @@ seed = 3
     ridelab(&["report", dir.join("000001.json").to_str().unwrap()])
         .fails_cleanly(2, &["000001.json", "runs/NNNNNN.json"]);
     std::fs::remove_file(out.join("runs/000001.json.bak")).unwrap();
+    // A job's rides, held at once with their time histories, are bounded together: refused
+    // before any is driven, nothing written.
+    let bounded = dir.join("bounded.html");
+    ridelab(&["report", out.join("runs/000003.json").to_str().unwrap()])
+        .opt("--out", bounded.to_str().unwrap())
+        .env("RIDELAB_MAX_MEMORY_GB", "0.001")
+        .fails_cleanly(
+            2,
+            &[
+                "driven again with its time histories (4 rides)",
+                "RIDELAB_MAX_MEMORY_GB",
+            ],
+        );
+    assert!(!bounded.exists());
     // The page never replaces what it is drawn from.
     for target in ["runs.csv", "batch.json", "runs/000000.json", "rides/notes.txt"] {
         let t = out.join(target);

@@ -223,6 +223,30 @@ pub fn memory_estimate_bytes(
     8.0 * (n_steps * (kept as f64 + fft) + (wheels * profile_points) as f64)
 }
 
+/// Bytes a ride of `vehicle` over `profile` at `speed_kmh` with step `dt_s` holds at its peak
+/// when it records its time histories ([`super::Record::Series`]: every output, each seat's
+/// weighted signal, each wheel's tyre force), with `exact_seats` the exact weighting of the seats
+/// ([`memory_estimate_bytes`]): what a caller holding several such rides at once bounds their
+/// sum with (a report's runs, a batch job driven again).
+pub fn recorded_ride_bytes(
+    vehicle: &Vehicle,
+    profile: &crate::road::Profile,
+    speed_kmh: f64,
+    dt_s: f64,
+    exact_seats: bool,
+) -> f64 {
+    let steps = (profile.length_m() - vehicle.wheelbase_m()).max(0.0) / (speed_kmh / 3.6) / dt_s;
+    let seats = vehicle.outputs.iter().filter(|o| o.weighting.is_some()).count();
+    let wheels = vehicle.wheels.len();
+    memory_estimate_bytes(
+        steps,
+        vehicle.outputs.len() + seats + wheels,
+        exact_seats,
+        wheels,
+        profile.len(),
+    )
+}
+
 /// Oscillating modes sampled by fewer than this many steps per period get a warning.
 pub const MIN_STEPS_PER_PERIOD: f64 = 10.0;
 

@@ -38,7 +38,7 @@ mod tracks;
 
 pub use grid::{
     GOOD_EVENT_STEPS, MIN_EVENT_STEPS, MIN_STEPS_PER_PERIOD, RideSettings, check_event_steps, drive, event_profile,
-    memory_estimate_bytes, sampling_warnings,
+    memory_estimate_bytes, recorded_ride_bytes, sampling_warnings,
 };
 pub use plan::{Job, Plan, Road, SetRule};
 pub use request::{DEFAULT_DT_S, Record, Request};

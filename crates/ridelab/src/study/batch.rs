@@ -609,15 +609,36 @@ fn ride_job(job: &Job, m: &Manifest, vehicles: &Vehicles, record: crate::ride::R
     let contacts: Vec<Contact> = m.contacts.iter().map(|c| Contact::parse(c)).collect::<Result<_, _>>()?;
     // Each wheel path filtered once per contact model and tyre for all the speeds.
     let tracks = crate::ride::WheelTracks::new(&profile);
+    let choice = |speed_kmh: f64| {
+        if m.set == "auto" {
+            SetChoice::Auto { speed_kmh }
+        } else {
+            SetChoice::Named(m.set.clone())
+        }
+    };
+    if record == crate::ride::Record::Series {
+        // The job's rides are held together with their time histories: their sum bounded, as
+        // each ride bounds its own.
+        let mut bytes = 0.0;
+        for &speed in &m.speeds_kmh {
+            let v = vehicles.get(&job.vehicle, &choice(speed))?;
+            let exact = m.aw_method == AwMethod::Exact;
+            bytes +=
+                crate::ride::recorded_ride_bytes(&v, &profile, speed, m.dt_ms / 1000.0, exact) * contacts.len() as f64;
+        }
+        let rides = m.speeds_kmh.len() * contacts.len();
+        crate::limits::ride_memory(
+            bytes,
+            &format!(
+                "the job of road '{}' driven again with its time histories ({rides} rides)",
+                job.road.name()
+            ),
+        )?;
+    }
     let mut rides = Vec::new();
     let mut first = None;
     for &speed in &m.speeds_kmh {
-        let choice = if m.set == "auto" {
-            SetChoice::Auto { speed_kmh: speed }
-        } else {
-            SetChoice::Named(m.set.clone())
-        };
-        let v = vehicles.get(&job.vehicle, &choice)?;
+        let v = vehicles.get(&job.vehicle, &choice(speed))?;
         for c in &contacts {
             let mut request = Request::new(&v, &profile, speed)
                 .contact(*c)
