@@ -591,10 +591,12 @@ impl<const P: usize, const STOP: bool, I: InputSource + ?Sized, S: OutputSink + 
                 if sink.finished() {
                     return Some(if k == 0 { (0, z, io.u) } else { (k, z_prev, io.u_prev) });
                 }
-                z_prev.re.copy_from_slice(&z.re);
-                z_prev.im.copy_from_slice(&z.im);
+                // Step k + 1's state into the buffer of step k − 1's, then the two swapped.
+                m.advance_into(&z, &mut z_prev, &io.u);
+                std::mem::swap(&mut z, &mut z_prev);
+            } else {
+                m.advance(&mut z, &io.u);
             }
-            m.advance(&mut z, &io.u);
             if k % FLUSH_EVERY == 0 {
                 flush_subnormal(&mut z.re);
                 flush_subnormal(&mut z.im);
@@ -701,10 +703,45 @@ impl ModalRecursion {
     /// order (the order of the mode-at-a-time loop, so the same bits), loaded and stored once.
     #[inline(always)]
     fn advance(&self, z: &mut ModalState, u: &[f64]) {
-        let nm = self.nm;
         let chunks = z.re.chunks_exact_mut(LANES).zip(z.im.chunks_exact_mut(LANES));
+        self.advance_chunks(
+            chunks.map(|(zr, zi)| {
+                let (r, i): ([f64; LANES], [f64; LANES]) = (
+                    zr[..].try_into().expect("LANES modes"),
+                    zi[..].try_into().expect("LANES modes"),
+                );
+                ((r, i), (zr, zi))
+            }),
+            u,
+        );
+    }
+
+    /// [`Self::advance`] from `z` into `next` (the same operations), leaving `z` as it was: a
+    /// loop that keeps the step before swaps the two instead of copying one.
+    #[inline(always)]
+    fn advance_into(&self, z: &ModalState, next: &mut ModalState, u: &[f64]) {
+        let from = z.re.chunks_exact(LANES).zip(z.im.chunks_exact(LANES));
+        let to = next.re.chunks_exact_mut(LANES).zip(next.im.chunks_exact_mut(LANES));
+        self.advance_chunks(
+            from.zip(to).map(|((zr, zi), out)| {
+                let (r, i): ([f64; LANES], [f64; LANES]) =
+                    (zr.try_into().expect("LANES modes"), zi.try_into().expect("LANES modes"));
+                ((r, i), out)
+            }),
+            u,
+        );
+    }
+
+    /// The advance of each chunk of four modes: its state and where the next goes.
+    #[inline(always)]
+    fn advance_chunks<'z>(
+        &self,
+        chunks: impl Iterator<Item = (([f64; LANES], [f64; LANES]), (&'z mut [f64], &'z mut [f64]))>,
+        u: &[f64],
+    ) {
+        let nm = self.nm;
         let mu = self.mu_re.chunks_exact(LANES).zip(self.mu_im.chunks_exact(LANES));
-        for (q, ((zr, zi), (mr, mi))) in chunks.zip(mu).enumerate() {
+        for (q, (((zr, zi), (out_r, out_i)), (mr, mi))) in chunks.zip(mu).enumerate() {
             let mut nr = [0.0f64; LANES];
             let mut ni = [0.0f64; LANES];
             for l in 0..LANES {
@@ -720,8 +757,8 @@ impl ModalRecursion {
                     ni[l] += bi[l] * uk;
                 }
             }
-            zr.copy_from_slice(&nr);
-            zi.copy_from_slice(&ni);
+            out_r.copy_from_slice(&nr);
+            out_i.copy_from_slice(&ni);
         }
     }
 }
