@@ -70,6 +70,17 @@ fn calibrate_recovers_tyre_stiffness_and_pitch_inertia_and_optimise_respects_bou
     for (p, truth) in [(&s["parameters"][0], 44000.0), (&s["parameters"][1], 40.0)] {
         assert!((p["fitted"].as_f64().unwrap() / truth - 1.0).abs() < 1e-3, "{s}");
     }
+    // The exact a_w method is for measured a_w values: with signals it is refused, not ignored.
+    ridelab(&["calibrate", "half-car-scooter"])
+        .opt("--bump", "circular:0.12")
+        .opt("--speed", "36")
+        .opt(
+            "--signals",
+            out.join("half-car-scooter_36kmh_time.csv").to_str().unwrap(),
+        )
+        .opt("--param", "tyre_k=20000:200000")
+        .opt("--aw-method", "exact")
+        .fails(2, &["exact a_w method", "--measured", "time histories"]);
     std::fs::write(&measured, "speed,value\n1,2\n").unwrap();
     ridelab(&["calibrate", "golden-car"])
         .opt("--bump", "step:0.01")

@@ -544,7 +544,8 @@ pub struct CalibratePlan<'a> {
     pub contact: Contact,
     /// Simulation step, s.
     pub dt_s: f64,
-    /// How each seat's a_w is obtained (for measured a_w values).
+    /// How each seat's a_w is obtained, for measured a_w values (a signal fit refuses the exact
+    /// method: it compares time histories).
     pub aw_method: AwMethod,
     /// The parameters fitted and their bounds (LO > 0).
     pub bounds: &'a [Bound],
@@ -656,7 +657,8 @@ pub struct SignalsFit {
 /// Fits the plan's parameters to time histories measured at `speed_kmh` ([`calibrate_signals`]):
 /// each channel of `record` is matched to a model output ([`match_channels`]; `origin` and
 /// `vehicle_name` name the record and the model in messages) and simulated from the start of
-/// the road, aligned within `max_lag_s`.
+/// the road, aligned within `max_lag_s`. Refuses the plan's exact a_w method, which a fit of
+/// time histories has no use for (it would be ignored).
 pub fn calibrate_to_signals(
     plan: &CalibratePlan,
     record: &MeasuredRecord,
@@ -667,6 +669,13 @@ pub fn calibrate_to_signals(
 ) -> Result<SignalsFit, Error> {
     super::check_speeds(&[speed_kmh])?;
     super::check_distinct(plan.bounds.iter().map(|b| b.name.as_str()))?;
+    if plan.aw_method == AwMethod::Exact {
+        return Err(Error::InvalidRequest(
+            "the exact a_w method is for measured a_w values (--measured); a fit to --signals compares time \
+             histories, not a_w"
+                .into(),
+        ));
+    }
     let choice = plan.set.choice(speed_kmh);
     let base = plan.doc.resolve(&choice)?;
     let outputs = match_channels(
