@@ -1007,15 +1007,16 @@ fn ride_py(
     let (rides, jobs, warnings) = py
         .detach(|| -> Result<_, Error> {
             let (jobs, warnings) = plan.jobs()?;
+            let tracks = plan.wheel_tracks();
             // One job runs on the calling thread (so that Python threads run side by side);
             // several run on rayon's pool.
             let rides = if jobs.len() == 1 {
                 jobs.iter()
-                    .map(|job| ride::run(&plan.request(job)))
+                    .map(|job| ride::run(&plan.request(job, tracks.as_ref())))
                     .collect::<Result<Vec<_>, Error>>()?
             } else {
                 jobs.par_iter()
-                    .map(|job| ride::run(&plan.request(job)))
+                    .map(|job| ride::run(&plan.request(job, tracks.as_ref())))
                     .collect::<Result<Vec<_>, Error>>()?
             };
             Ok((rides, jobs, warnings))

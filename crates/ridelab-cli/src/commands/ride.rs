@@ -189,10 +189,11 @@ pub fn execute(a: &Args) -> anyhow::Result<Done> {
         ProgressStyle::with_template("{bar:30} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
+    let tracks = plan.wheel_tracks();
     let results: Vec<anyhow::Result<(Run, Vec<String>)>> = jobs
         .par_iter()
         .map(|job| {
-            let mut ride = ridelab::ride::run(&plan.request(job))?;
+            let mut ride = ridelab::ride::run(&plan.request(job, tracks.as_ref()))?;
             // Each run's files are written as soon as it finishes; its series are kept only for
             // the report.
             let written = match (out_dir, &ride.series) {

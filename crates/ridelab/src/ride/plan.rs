@@ -8,6 +8,7 @@
 
 use super::grid::{RideSettings, check_event_steps, event_profile};
 use super::request::{Record, Request};
+use super::tracks::WheelTracks;
 use crate::error::Error;
 use crate::road::contact::Contact;
 use crate::road::{Event, Profile};
@@ -166,8 +167,18 @@ impl<'a> Plan<'a> {
         Ok((jobs, warnings))
     }
 
-    /// The request of one job.
-    pub fn request<'j>(&self, job: &'j Job<'_>) -> Request<'j> {
+    /// The wheel tracks the jobs of a plan over one profile share ([`super::WheelTracks`]: each
+    /// wheel path through each contact model and tyre filtered once, whatever the speeds); none
+    /// for an event, whose road is laid out for each speed.
+    pub fn wheel_tracks(&self) -> Option<WheelTracks<'a>> {
+        match self.road {
+            Road::Profile(p) => Some(WheelTracks::new(p)),
+            Road::Event(_) => None,
+        }
+    }
+
+    /// The request of one job, sharing `tracks` ([`Self::wheel_tracks`]) when given.
+    pub fn request<'j>(&self, job: &'j Job<'_>, tracks: Option<&'j WheelTracks<'j>>) -> Request<'j> {
         Request {
             vehicle: &job.vehicle,
             road: &job.road,
@@ -178,8 +189,7 @@ impl<'a> Plan<'a> {
             record: self.record,
             linear: self.linear,
             aw_method: self.aw_method,
-            // Each job's road is its own (an event's road is laid out for its speed).
-            wheel_tracks: None,
+            wheel_tracks: tracks,
         }
     }
 }

@@ -126,4 +126,41 @@ mod tests {
             .to_string();
         assert!(e.contains("another road"), "{e}");
     }
+
+    /// A plan over one profile gives its jobs the plan's tracks, and they ride as alone; a plan
+    /// over an event has none (its road is laid out for each speed).
+    #[test]
+    fn a_plan_s_jobs_share_its_tracks_and_ride_as_alone() {
+        use crate::ride::{Plan, Record, Road, SetRule};
+        let doc = load("planar-12dof-iso5982").unwrap();
+        let (road, _) = generate(&RoadSpec::class('C', 40.0, 0.025, 2, 5).unwrap()).unwrap();
+        let road = Road::Profile(road);
+        let contacts = ["point", "cams"].map(|c| Contact::parse(c).unwrap());
+        let plan = Plan {
+            model: &doc,
+            set: SetRule::Base,
+            road: &road,
+            speeds_kmh: &[50.0, 80.0],
+            contacts: &contacts,
+            dt_s: 1e-3,
+            segment_m: Some(10.0),
+            record: Record::Summary,
+            linear: false,
+            aw_method: crate::comfort::AwMethod::Sections,
+        };
+        let (jobs, _) = plan.jobs().unwrap();
+        let tracks = plan.wheel_tracks().unwrap();
+        for job in &jobs {
+            let alone = run(&plan.request(job, None)).unwrap();
+            let shared = run(&plan.request(job, Some(&tracks))).unwrap();
+            assert_eq!(
+                serde_json::to_string(&alone).unwrap(),
+                serde_json::to_string(&shared).unwrap()
+            );
+        }
+        // Two tyres on each of the two wheel paths, through each model: filtered once each.
+        assert_eq!(tracks.filtered.lock().unwrap().len(), 2 * contacts.len());
+        let event = Road::Event(crate::road::Event::parse("half-sine:0.05,1.0").unwrap());
+        assert!(Plan { road: &event, ..plan }.wheel_tracks().is_none());
+    }
 }
