@@ -129,6 +129,7 @@ def ride(
     segment_m: float | None,
     record: bool,
     linear: bool,
+    aw_method: str,
     vehicle_name: str,
     road_name: str,
 ) -> RidesHandle: ...
@@ -178,6 +179,7 @@ def sweep(
     contacts: list[str],
     set: str,
     dt_s: float,
+    aw_method: str,
 ) -> dict[str, list[Any]]: ...
 def optimise(
     vehicle: VehicleHandle,
@@ -190,6 +192,7 @@ def optimise(
     set: str,
     dt_s: float,
     max_iters: int,
+    aw_method: str,
 ) -> dict[str, Any]: ...
 def calibrate(
     vehicle: VehicleHandle,
@@ -205,6 +208,7 @@ def calibrate(
     contact: str,
     set: str,
     dt_s: float,
+    aw_method: str,
 ) -> dict[str, Any]: ...
 def stream_iri(
     path: str,

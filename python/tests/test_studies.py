@@ -251,6 +251,14 @@ def test_response_of_a_nonlinear_model_says_how_it_held_each_element(cli):
             lambda: ridelab.calibrate("golden-car", BUMP, {"suspension_c": (500, 600)}, signals=pd.DataFrame({"t_s": [0.0, 0.01, 0.02], "no_such_m_s2": [0.0, 1.0, 0.0]}), speed_kmh=30),
             "column 'no_such_m_s2' is not an output of golden-car",
         ),
+        (
+            lambda: ridelab.calibrate("golden-car", BUMP, {"suspension_c": (500, 600)}, signals=pd.DataFrame({"t_s": [0.0, 0.01, 0.02], "body_acceleration_m_s2": [0.0, 1.0, 0.0]}), speed_kmh=30, aw_method="exact"),
+            "the exact a_w method is for a fit to measured a_w values",
+        ),
+        (
+            lambda: ridelab.optimise("golden-car", BUMP, {"suspension_c": (500, 600)}, objective="body_acceleration.rms", max_iters=1, aw_method="fft"),
+            "aw_method 'fft': give 'sections' or 'exact'",
+        ),
         (lambda: ridelab.response("golden-car", "Z"), "road_class 'Z': give one of A … H"),
         (lambda: ridelab.response("golden-car", "class:C,seed=2"), "seed shape(s) one generated road"),
     ],

@@ -53,19 +53,40 @@ pub fn profile_points(points: f64, what: &str) -> Result<usize, Error> {
     Ok(points.max(0.0).ceil() as usize)
 }
 
+/// What asks a ride for less memory, as [`ride_memory`] advises it.
+pub const RIDE_MEMORY_REMEDY: &str =
+    "use a higher speed, a shorter road or a longer --dt-ms, record fewer outputs (no --out/--report)";
+
 /// Checks the memory a ride estimates it will hold, bytes.
 pub fn ride_memory(bytes: f64, what: &str) -> Result<(), Error> {
+    memory(bytes, what, RIDE_MEMORY_REMEDY)
+}
+
+/// [`ride_memory`] with the message's advice on asking for less (`remedy`) given by the caller,
+/// for a request whose settings are not the ride command's options (a batch job's manifest).
+pub fn memory(bytes: f64, what: &str, remedy: &str) -> Result<(), Error> {
     let max = from_env("RIDELAB_MAX_MEMORY_GB", DEFAULT_MAX_MEMORY_BYTES * 1e-9)? * 1e9;
     if !bytes.is_finite() || bytes > max {
         return Err(Error::InvalidRequest(format!(
-            "{what}: needs about {:.1} GB, more than the limit of {:.1} GB; use a higher speed, a shorter road \
-             or a longer --dt-ms, record fewer outputs (no --out/--report), or raise the limit with \
+            "{what}: needs about {} GB, more than the limit of {} GB; {remedy}, or raise the limit with \
              RIDELAB_MAX_MEMORY_GB",
-            bytes * 1e-9,
-            max * 1e-9
+            gigabytes(bytes),
+            gigabytes(max)
         )));
     }
     Ok(())
+}
+
+/// `bytes` in GB to a tenth, or to two significant digits below 0.1 GB (a limit set low shows
+/// as itself, not as 0.0).
+fn gigabytes(bytes: f64) -> String {
+    let gb = bytes * 1e-9;
+    if !(gb.is_finite() && gb > 0.0) || gb >= 0.1 {
+        format!("{gb:.1}")
+    } else {
+        let decimals = (1.0 - gb.log10().floor()).clamp(2.0, 20.0) as usize;
+        format!("{gb:.decimals$}")
+    }
 }
 
 /// Checks the number of steps of a ride: what bounds its work when nothing it keeps grows with
@@ -106,6 +127,15 @@ fn shown(x: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn gigabytes_are_shown_to_a_tenth_or_two_significant_digits() {
+        assert_eq!(gigabytes(1e12), "1000.0");
+        assert_eq!(gigabytes(1.25e8), "0.1");
+        assert_eq!(gigabytes(4.2e6), "0.0042");
+        assert_eq!(gigabytes(1e6), "0.0010");
+        assert_eq!(gigabytes(0.0), "0.0");
+    }
 
     #[test]
     fn counts_are_shown_whole_below_a_trillion_and_in_exponent_form_above() {

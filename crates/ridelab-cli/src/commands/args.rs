@@ -77,7 +77,7 @@ pub struct AwMethodArgs {
     /// How each seat's a_w is obtained: `sections` weights the seat signals by the ISO 2631-1
     /// second-order sections as they are simulated and keeps nothing (memory independent of the
     /// road's length); `exact` keeps them for the exact frequency-domain weighting and the band
-    /// method.
+    /// method (calibrate: with --measured only; --signals fits time histories).
     #[arg(long, default_value = "sections", value_parser = ["sections", "exact"])]
     pub aw_method: String,
 }

@@ -80,7 +80,7 @@ fn calibrate_recovers_tyre_stiffness_and_pitch_inertia_and_optimise_respects_bou
         )
         .opt("--param", "tyre_k=20000:200000")
         .opt("--aw-method", "exact")
-        .fails(2, &["exact a_w method", "--measured", "time histories"]);
+        .fails(2, &["exact a_w method", "measured a_w values", "time histories"]);
     std::fs::write(&measured, "speed,value\n1,2\n").unwrap();
     ridelab(&["calibrate", "golden-car"])
         .opt("--bump", "step:0.01")

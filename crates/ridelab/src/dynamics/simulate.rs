@@ -346,8 +346,8 @@ impl Recursion {
     /// [`Self::run`] until the sink is [`finished`](OutputSink::finished) after a step: returns
     /// `None` when it never was, else the number `k` of steps it accepted (every step before the
     /// one it refused) and the physical state `s` of step `k − 1` (of step 0 when it refused the
-    /// first), from which another solver can go on. Costs a copy of the state per step over
-    /// [`Self::run`].
+    /// first), from which another solver can go on. Keeps the step before in a second modal
+    /// state, the two swapped each step (no copy).
     pub fn run_until<I: InputSource + ?Sized, S: OutputSink + ?Sized>(
         &self,
         input: &mut I,

@@ -134,15 +134,24 @@ pub fn run(request: &Request) -> Result<Ride, Error> {
         dt_s * 1e3
     );
     crate::limits::ride_steps(n_steps, &what)?;
-    crate::limits::ride_memory(
+    let exact_seats = !streamed && n_seats > 0;
+    crate::limits::memory(
         memory_estimate_bytes(
             n_steps,
             keep.len() + weighted_kept,
-            !streamed && n_seats > 0,
+            exact_seats,
             vehicle.wheels.len(),
             profile.len(),
         ),
         &what,
+        &if exact_seats {
+            format!(
+                "use the sections a_w method (--aw-method sections: the exact one keeps every seat's signal); {}",
+                crate::limits::RIDE_MEMORY_REMEDY
+            )
+        } else {
+            crate::limits::RIDE_MEMORY_REMEDY.to_string()
+        },
     )?;
     let fs = 1.0 / dt_s;
     let streams = if streamed {

@@ -627,12 +627,13 @@ fn ride_job(job: &Job, m: &Manifest, vehicles: &Vehicles, record: crate::ride::R
                 crate::ride::recorded_ride_bytes(&v, &profile, speed, m.dt_ms / 1000.0, exact) * contacts.len() as f64;
         }
         let rides = m.speeds_kmh.len() * contacts.len();
-        crate::limits::ride_memory(
+        crate::limits::memory(
             bytes,
             &format!(
                 "the job of road '{}' driven again with its time histories ({rides} rides)",
                 job.road.name()
             ),
+            "a manifest with fewer speeds or contact models or a longer dt_ms asks for less",
         )?;
     }
     let mut rides = Vec::new();

@@ -671,8 +671,8 @@ pub fn calibrate_to_signals(
     super::check_distinct(plan.bounds.iter().map(|b| b.name.as_str()))?;
     if plan.aw_method == AwMethod::Exact {
         return Err(Error::InvalidRequest(
-            "the exact a_w method is for measured a_w values (--measured); a fit to --signals compares time \
-             histories, not a_w"
+            "the exact a_w method is for a fit to measured a_w values; a fit to measured signals compares \
+             time histories, not a_w (use the default sections method)"
                 .into(),
         ));
     }
