@@ -609,20 +609,15 @@ fn ride_job(job: &Job, m: &Manifest, vehicles: &Vehicles, record: crate::ride::R
     let contacts: Vec<Contact> = m.contacts.iter().map(|c| Contact::parse(c)).collect::<Result<_, _>>()?;
     // Each wheel path filtered once per contact model and tyre for all the speeds.
     let tracks = crate::ride::WheelTracks::new(&profile);
-    let choice = |speed_kmh: f64| {
-        if m.set == "auto" {
-            SetChoice::Auto { speed_kmh }
-        } else {
-            SetChoice::Named(m.set.clone())
-        }
-    };
+    let set = crate::ride::SetRule::parse(&m.set);
+    let choice = |speed_kmh: f64| set.choice(speed_kmh);
     if record == crate::ride::Record::Series {
         // The job's rides are held together with their time histories: their sum bounded, as
         // each ride bounds its own.
+        let exact = m.aw_method == AwMethod::Exact;
         let mut bytes = 0.0;
         for &speed in &m.speeds_kmh {
             let v = vehicles.get(&job.vehicle, &choice(speed))?;
-            let exact = m.aw_method == AwMethod::Exact;
             bytes +=
                 crate::ride::recorded_ride_bytes(&v, &profile, speed, m.dt_ms / 1000.0, exact) * contacts.len() as f64;
         }
